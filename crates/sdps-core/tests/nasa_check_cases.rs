@@ -1,8 +1,9 @@
 //! Verification against NASA TM-2015-218675 (Murri, Jackson & Shelton, 2015),
 //! atmospheric check cases Atmos_01, 02, 03, 05, 06, 07. Each case is flown
 //! from its example file in examples/nasa/ and its state at t = 30 s is
-//! compared with SIM 4, the reference solution, read from
-//! ../shared/validation/nasa-eom/ (skipped with a message when absent).
+//! compared with SIM 4, the reference solution, whose last second is committed
+//! in tests/data/nasa-sim4/ (a U.S. Government work; see its README), so these
+//! tests run on any clone.
 //!
 //! Tolerances come from the spread of the six NASA simulators themselves
 //! (docs/validation/nasa-spread.md): on the drag-free cases the independent
@@ -14,7 +15,7 @@
 
 use sdps_core::sim::{flight::FlightSetup, history, Case};
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 const FT: f64 = 0.3048;
 
@@ -22,22 +23,13 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn validation_dir() -> Option<PathBuf> {
-    let dir = root().join("../shared/validation/nasa-eom");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "SKIPPED: NASA check-case data not found at {} (../shared/validation/ from the project root)",
-            dir.display()
-        );
-        None
-    }
+fn reference_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/nasa-sim4")
 }
 
 /// The SIM 4 row nearest t = 30 s, as a column -> value map.
-fn reference_final_row(dir: &PathBuf, folder: &str, case: &str) -> HashMap<String, f64> {
-    let path = dir.join(folder).join(format!("{case}_sim_04.csv"));
+fn reference_final_row(dir: &Path, case: &str) -> HashMap<String, f64> {
+    let path = dir.join(format!("{case}_sim_04_final.csv"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').map(str::trim).collect();
@@ -65,8 +57,7 @@ fn wrap_deg(d: f64) -> f64 {
 }
 
 fn check(folder: &str, case: &str, bands: Bands) {
-    let Some(dir) = validation_dir() else { return };
-    let reference = reference_final_row(&dir, folder, case);
+    let reference = reference_final_row(&reference_dir(), case);
     let r = |k: &str| *reference.get(k).unwrap_or_else(|| panic!("column {k}"));
     let file = root().join("examples/nasa").join(format!("{folder}.toml"));
     let case_def = Case::from_path(&file).unwrap();
