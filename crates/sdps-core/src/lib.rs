@@ -5,13 +5,17 @@
 //! `sdps` wraps it through the `sdps-py` crate.
 
 pub mod aero;
+pub mod build;
+pub mod case;
 pub mod csv_file;
 pub mod dynamics;
 pub mod env;
 pub mod error;
+pub mod flight;
 pub mod integrate;
 pub mod montecarlo;
 pub mod propulsion;
+pub mod reports;
 pub mod sim;
 pub mod vehicle;
 

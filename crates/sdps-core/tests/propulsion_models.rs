@@ -643,14 +643,12 @@ fn csv_files_from_validation_folder() {
             continue;
         }
         let c = &curve::load_file(&path).unwrap()[0];
-        let header_i: f64 = c
-            .metadata
-            .iter()
-            .find(|(k, _)| k == "totalImpulse_Ns")
-            .unwrap()
-            .1
-            .parse()
-            .unwrap();
+        // Curves rebuilt from a stored time series (`*_as_flown.csv`, see the
+        // folder's README) carry no database impulse to compare with.
+        let Some((_, stored)) = c.metadata.iter().find(|(k, _)| k == "totalImpulse_Ns") else {
+            continue;
+        };
+        let header_i: f64 = stored.parse().unwrap();
         // OpenRocket's stored total impulse is the same trapezoid of the same points.
         assert!(
             rel(c.total_impulse_ns(), header_i) < 1e-3,

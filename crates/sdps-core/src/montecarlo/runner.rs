@@ -11,9 +11,10 @@ use super::config::{FailureKind, MonteCarloConfig, Resolved};
 use super::keypath::KeyPath;
 use super::sample::{draw, sample_rng, uniform01};
 use crate::error::{SdpsError, SdpsResult};
-use crate::sim::config::MotorKind;
-use crate::sim::motors::Motor;
-use crate::sim::{Case, EndReason, FlightSetup, Summary};
+use crate::case::MotorKind;
+use crate::flight::motor::Motor;
+use crate::case::Case;
+use crate::flight::{EndReason, FlightSetup, Summary};
 use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -197,7 +198,7 @@ impl Plan {
             },
             samples: config.samples,
             failure_names,
-            stop_at_max_time: case.simulation.stop == crate::sim::config::StopCondition::MaxTime,
+            stop_at_max_time: case.simulation.stop == crate::case::StopCondition::MaxTime,
         })
     }
 
@@ -236,7 +237,7 @@ impl Plan {
             source: Source::Grid { values },
             samples,
             failure_names: Vec::new(),
-            stop_at_max_time: case.simulation.stop == crate::sim::config::StopCondition::MaxTime,
+            stop_at_max_time: case.simulation.stop == crate::case::StopCondition::MaxTime,
         })
     }
 

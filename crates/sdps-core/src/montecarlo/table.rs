@@ -3,7 +3,7 @@
 //! failed sample) are NaN.
 
 use super::runner::{Plan, SampleResult};
-use crate::sim::Summary;
+use crate::flight::Summary;
 use serde_json::Value;
 
 /// A named column.

@@ -1,22 +1,28 @@
-//! From a case to a flight: the case file schema, its checks, the models it
-//! builds, and the flight loop with its recorder and summary.
+//! The former home of the case, the builders and the flight loop, kept as
+//! re-exports for one release. New code uses [`crate::case`], [`crate::build`],
+//! [`crate::flight`] and [`crate::reports`].
 
-pub mod build;
-pub mod config;
-pub mod flight;
-pub mod history;
-pub mod hybrid_motor;
-pub mod motor_config;
-pub mod motors;
-pub mod phases;
-pub mod static_fire;
-pub mod summary;
-mod validate;
-pub mod vehicle_config;
-pub mod vehicle_model;
-pub mod vehicle_parts;
-pub mod vehicle_report;
+pub use crate::build;
+pub use crate::case::Case;
+pub use crate::build::simulate;
+pub use crate::flight::{history, summary, Flight, FlightSetup};
+pub use crate::flight::summary::{EndReason, Summary};
+pub use crate::reports::{static_fire, vehicle_report};
 
-pub use config::Case;
-pub use flight::{simulate, Flight, FlightSetup};
-pub use summary::{EndReason, Summary};
+/// The case file's sections (now [`crate::case`]).
+pub mod config {
+    pub use crate::case::*;
+}
+/// Thrust-curve and hybrid motors in flight (now [`crate::flight::motor`]).
+pub mod motors {
+    pub use crate::flight::motor::*;
+}
+/// Component conversion (now [`crate::build::parts`]).
+pub mod vehicle_parts {
+    pub use crate::build::parts::*;
+}
+/// The flight loop (now [`crate::flight`]).
+pub mod flight {
+    pub use crate::build::simulate;
+    pub use crate::flight::*;
+}

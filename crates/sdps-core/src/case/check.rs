@@ -1,7 +1,10 @@
-//! Checks of a parsed case: every impossible value is reported with its key
-//! path, the value and what was expected, before any flight runs.
+//! Checks of a parsed case's values, section by section: every impossible
+//! value is reported with its key path, the value and what was expected,
+//! before any flight runs. [`Case::validate`] (in [`crate::build`]) calls them
+//! in the case file's order, with the checks that need the components or the
+//! hybrid motor converted in between.
 
-use super::config::*;
+use super::*;
 use crate::error::{require_finite, require_in_range, require_non_negative, require_positive, SdpsError, SdpsResult};
 
 fn required<T: Copy>(field: &str, value: Option<T>, why: &str) -> SdpsResult<T> {
@@ -9,20 +12,7 @@ fn required<T: Copy>(field: &str, value: Option<T>, why: &str) -> SdpsResult<T> 
 }
 
 impl Case {
-    /// Checks every value of the case against its valid range.
-    pub fn validate(&self) -> SdpsResult<()> {
-        self.validate_launch()?;
-        self.validate_environment()?;
-        self.validate_vehicle()?;
-        self.validate_aerodynamics()?;
-        self.validate_motor()?;
-        self.validate_recovery()?;
-        // Components last: their propellant is checked against the motor section.
-        super::vehicle_parts::vehicle_parts(self)?;
-        self.validate_simulation()
-    }
-
-    fn validate_launch(&self) -> SdpsResult<()> {
+    pub(crate) fn validate_launch(&self) -> SdpsResult<()> {
         let l = &self.launch;
         require_in_range("launch.latitude_deg", l.latitude_deg, -90.0, 90.0, "deg")?;
         require_in_range("launch.longitude_deg", l.longitude_deg, -180.0, 360.0, "deg")?;
@@ -66,7 +56,7 @@ impl Case {
         }
     }
 
-    fn validate_environment(&self) -> SdpsResult<()> {
+    pub(crate) fn validate_environment(&self) -> SdpsResult<()> {
         let e = &self.environment;
         require_in_range(
             "environment.atmosphere.temperature_offset_k",
@@ -127,7 +117,7 @@ impl Case {
         Ok(())
     }
 
-    fn validate_vehicle(&self) -> SdpsResult<()> {
+    pub(crate) fn validate_vehicle(&self) -> SdpsResult<()> {
         let v = &self.vehicle;
         match (v.reference_diameter_m, v.reference_area_m2) {
             (Some(d), None) => {
@@ -188,7 +178,7 @@ impl Case {
         }
         // A real body has a positive-definite tensor whose principal moments obey
         // the triangle inequality (each at most the sum of the other two).
-        let t = super::build::inertia_tensor(m);
+        let t = super::derived::inertia_tensor(m);
         let eig = t.symmetric_eigenvalues();
         let (a, b, c) = (eig[0], eig[1], eig[2]);
         let tol = 1e-9 * (a.abs() + b.abs() + c.abs());
@@ -206,7 +196,7 @@ impl Case {
         Ok(())
     }
 
-    fn validate_aerodynamics(&self) -> SdpsResult<()> {
+    pub(crate) fn validate_aerodynamics(&self) -> SdpsResult<()> {
         let a = &self.aerodynamics;
         let sources = [a.table.is_some(), a.cd.is_some(), a.geometry.is_some()];
         match sources.iter().filter(|b| **b).count() {
@@ -266,12 +256,14 @@ impl Case {
         Ok(())
     }
 
-    fn validate_motor(&self) -> SdpsResult<()> {
+    /// The motor section; `check_hybrid` checks the sections of a hybrid
+    /// (it converts them to the motor model's configuration).
+    pub(crate) fn validate_motor(&self, check_hybrid: impl Fn(&MotorConfig) -> SdpsResult<()>) -> SdpsResult<()> {
         let m = &self.motor;
-        super::motor_config::reject_hybrid_sections(m)?;
+        reject_hybrid_sections(m)?;
         match m.kind {
             MotorKind::None => return Ok(()),
-            MotorKind::Hybrid => super::motor_config::validate_hybrid(m)?,
+            MotorKind::Hybrid => check_hybrid(m)?,
             MotorKind::ConstantThrust => {
                 require_positive(
                     "motor.thrust_n",
@@ -293,7 +285,7 @@ impl Case {
                     .vehicle
                     .components
                     .iter()
-                    .any(|c| c.shape == super::vehicle_config::ComponentShape::FuelGrain);
+                    .any(|c| c.shape == super::vehicle::ComponentShape::FuelGrain);
                 if m.propellant_mass_kg.is_none()
                     && m.oxidizer_mass_kg.is_none()
                     && m.fuel_mass_kg.is_none()
@@ -342,7 +334,7 @@ impl Case {
         Ok(())
     }
 
-    fn validate_recovery(&self) -> SdpsResult<()> {
+    pub(crate) fn validate_recovery(&self) -> SdpsResult<()> {
         let mut names = std::collections::HashSet::new();
         for (i, p) in self.recovery.parachutes.iter().enumerate() {
             let key = format!("recovery.parachutes[{i}]");
@@ -392,7 +384,7 @@ impl Case {
         Ok(())
     }
 
-    fn validate_simulation(&self) -> SdpsResult<()> {
+    pub(crate) fn validate_simulation(&self) -> SdpsResult<()> {
         let s = &self.simulation;
         require_in_range("simulation.step_s", s.step_s, 1e-6, 10.0, "s")?;
         require_in_range("simulation.rtol", s.rtol, 1e-14, 1e-2, "")?;
@@ -404,4 +396,25 @@ impl Case {
         require_non_negative("simulation.suppress_wind_s", s.suppress_wind_s)?;
         Ok(())
     }
+}
+
+/// Rejects hybrid sections in a motor of another kind.
+pub fn reject_hybrid_sections(m: &MotorConfig) -> SdpsResult<()> {
+    if m.kind == MotorKind::Hybrid {
+        return Ok(());
+    }
+    for (key, given) in [
+        ("tank", m.tank.is_some()),
+        ("injector", m.injector.is_some()),
+        ("grain", m.grain.is_some()),
+        ("nozzle", m.nozzle.is_some()),
+        ("c_star_efficiency", m.c_star_efficiency.is_some()),
+    ] {
+        if given {
+            return Err(SdpsError::Config(format!(
+                "motor.{key}: only used by kind = \"hybrid\""
+            )));
+        }
+    }
+    Ok(())
 }

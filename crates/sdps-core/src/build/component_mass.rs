@@ -37,7 +37,7 @@
 
 use nalgebra::Matrix3;
 
-use super::vehicle_parts::VehicleParts;
+use super::parts::VehicleParts;
 use crate::dynamics::models::{MassModel, MassSample, PropellantState, PropulsionSample};
 use crate::error::{SdpsError, SdpsResult};
 use crate::vehicle::{FuelGrain, MassProperties, MassState, OxidizerTank, TankContents};

@@ -1,6 +1,6 @@
 //! The flight loop: phases (rail, powered, coast, under canopy), events
 //! (rail exit, burnout, apogee, deployments, ground impact, maximum time),
-//! the recorder and the summary.
+//! the recorder and the summary's extremes.
 //!
 //! Discontinuities at known times (ignition, burnout, thrust-curve points,
 //! timed deployments) are stepped to exactly; events that depend on the state
@@ -8,143 +8,25 @@
 //! step with the integrator's dense output to 1e-6 s. The integrator restarts
 //! after every event, so no step straddles a discontinuity.
 
-use super::build;
-use super::config::{Case, StopCondition, Trigger};
-use super::history::{self, History, PadFrame, Phase, WIDTH};
-use super::hybrid_motor::{HybridPropulsion, HYBRID_FLIGHT_STATES};
-use super::motors::{BurnPhase, Motor};
-use super::phases::{DescentSystem, RailSystem};
+use super::constraints::{DescentSystem, RailSystem};
+use super::history::{self, History, Phase, WIDTH};
+use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
+use super::motor::{BurnPhase, Motor};
 use super::summary::{Deployment, EndReason, Event, Summary};
-use crate::dynamics::earth_frame::EarthFrame;
-use crate::dynamics::eom::{dcm_from_euler_321, DynamicsOptions, Environment, Evaluation, SixDof};
-use crate::dynamics::models::{AeroModel, MassModel, NoAero, NoThrust, Propulsion};
+use super::{Flight, FlightSetup};
+use crate::case::Trigger;
+use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
+use crate::dynamics::models::{NoAero, NoThrust, Propulsion};
 use crate::dynamics::state::RIGID_BODY_STATES;
-use crate::env::earth::{self, EarthShape, Geodetic};
-use crate::error::SdpsResult;
-use crate::integrate::{Direction, Integrator, IntegratorKind, IntegratorSettings};
+use crate::env::earth::{self, Geodetic};
+use crate::integrate::{Direction, Integrator};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use std::cell::Cell;
 
 /// Event location tolerance, s.
 const EVENT_TOL_S: f64 = 1e-6;
 
-/// A parachute ready to fly.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Parachute {
-    pub name: String,
-    pub cds_m2: f64,
-    pub cys_m2: f64,
-    pub trigger: Trigger,
-    pub delay_s: f64,
-    pub altitude_agl_m: f64,
-    pub time_s: f64,
-    /// False for a parachute that fails to deploy.
-    pub works: bool,
-}
-
-/// Everything a flight needs, built once from a case.
-pub struct FlightSetup {
-    pub name: String,
-    pub env: Environment,
-    pub mass: Box<dyn MassModel>,
-    pub aero: Box<dyn AeroModel>,
-    pub motor: Option<Motor>,
-    pub parachutes: Vec<Parachute>,
-    pub pad: PadFrame,
-    pub rail: Option<(f64, f64, f64)>,
-    pub initial: Option<super::config::InitialConfig>,
-    pub options: DynamicsOptions,
-    pub integrator: IntegratorKind,
-    pub settings: IntegratorSettings,
-    pub max_time_s: f64,
-    pub output_step_s: f64,
-    pub stop_at_ground: bool,
-}
-
-/// A simulated flight: its history, events and summary.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Flight {
-    pub history: History,
-    pub events: Vec<Event>,
-    pub summary: Summary,
-    pub end_reason: EndReason,
-    /// The state vector at the end (see [`crate::dynamics::state`] for its layout).
-    pub final_state: Vec<f64>,
-}
-
 impl FlightSetup {
-    /// Builds the models of a checked case.
-    pub fn from_case(case: &Case) -> SdpsResult<Self> {
-        let env = build::environment(case)?;
-        let shape = match env.earth {
-            EarthFrame::Round { shape, .. } => shape,
-            EarthFrame::Flat { .. } => EarthShape::Wgs84,
-        };
-        let diameter = case
-            .vehicle
-            .reference_diameter_m
-            .unwrap_or_else(|| (4.0 * build::reference_area_m2(case) / std::f64::consts::PI).sqrt());
-        let pad = PadFrame::new(
-            build::pad(case),
-            shape,
-            matches!(env.earth, EarthFrame::Flat { .. }),
-            diameter,
-        );
-        let parachutes = case
-            .recovery
-            .parachutes
-            .iter()
-            .map(|p| {
-                let cds = p.cds_m2.unwrap_or_else(|| {
-                    let d = p.diameter_m.unwrap_or(0.0);
-                    p.cd.unwrap_or(0.0) * std::f64::consts::PI * d * d / 4.0
-                });
-                let area_per_cd = if let Some(cd) = p.cd { cds / cd } else { cds };
-                Parachute {
-                    name: p.name.clone(),
-                    cds_m2: cds,
-                    cys_m2: p.cy * area_per_cd,
-                    trigger: p.trigger,
-                    delay_s: p.delay_s,
-                    altitude_agl_m: p.altitude_m.unwrap_or(0.0),
-                    time_s: p.time_s.unwrap_or(0.0),
-                    works: true,
-                }
-            })
-            .collect();
-        let s = &case.simulation;
-        Ok(FlightSetup {
-            name: case.name.clone(),
-            mass: build::mass(case)?,
-            aero: build::aerodynamics(case)?,
-            motor: build::motor(case)?,
-            env,
-            parachutes,
-            pad,
-            rail: case
-                .launch
-                .rail
-                .as_ref()
-                .map(|r| (r.length_m, r.elevation_deg, r.azimuth_deg)),
-            initial: case.initial.clone(),
-            options: DynamicsOptions {
-                suppress_aero_angles_until_s: s.suppress_aero_angles_s,
-                suppress_wind_until_s: s.suppress_wind_s,
-            },
-            integrator: s.integrator,
-            settings: IntegratorSettings {
-                step_s: s.step_s,
-                rtol: s.rtol,
-                atol: s.atol,
-                min_step_s: 1e-10,
-                max_step_s: s.max_step_s,
-            },
-            max_time_s: s.max_time_s,
-            output_step_s: s.output_step_s,
-            stop_at_ground: s.stop == StopCondition::Ground,
-        })
-    }
-
     fn propulsion(&self) -> &dyn Propulsion {
         match &self.motor {
             Some(m) => m.as_propulsion(),
@@ -835,9 +717,4 @@ impl<'a> Runner<'a> {
             final_state: y.to_vec(),
         }
     }
-}
-
-/// Builds and flies a case, recording the history.
-pub fn simulate(case: &Case) -> SdpsResult<Flight> {
-    Ok(FlightSetup::from_case(case)?.run(true))
 }

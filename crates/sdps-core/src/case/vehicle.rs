@@ -1,5 +1,5 @@
 //! The schema of the vehicle as an ordered list of components in the case
-//! file (`[[vehicle.components]]`); [`super::vehicle_parts`] converts them into
+//! file (`[[vehicle.components]]`); [`crate::build::parts`] converts them into
 //! the placed primitives of [`crate::vehicle`].
 //!
 //! Users think in diameters and stations: every component gives its fore-end
@@ -19,7 +19,7 @@
 //! Propellant parts: one `fuel_grain` (its mass is the motor's fuel) and one
 //! `oxidizer_tank` (the contents only; its walls are a `tube` of their own,
 //! and the oxidizer mass is `motor.oxidizer_mass_kg`). Their state during the
-//! burn is computed by [`super::vehicle_model::ComponentMass`].
+//! burn is computed by [`crate::build::component_mass::ComponentMass`].
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};

@@ -9,7 +9,7 @@
 //! fuel expelled (integrals of the reported thrust and flows), so that the
 //! totals are the integrals themselves, not quadratures of the output.
 
-use super::config::{Case, MotorKind};
+use crate::case::{Case, MotorKind};
 use crate::error::{SdpsError, SdpsResult};
 use crate::integrate::{Direction, FnSystem, Integrator, IntegratorKind, IntegratorSettings};
 use crate::propulsion::curve::ThrustCurve;
@@ -396,7 +396,7 @@ pub fn fire_case(case: &Case, ambient_pressure_pa: Option<f64>) -> SdpsResult<St
     let pa = match ambient_pressure_pa {
         Some(p) => crate::error::require_non_negative("ambient_pressure_pa", p)?,
         None => {
-            let env = super::build::environment(case)?;
+            let env = crate::build::environment(case)?;
             env.atmosphere.at_unchecked(case.launch.elevation_m).pressure_pa
         }
     };
@@ -405,7 +405,7 @@ pub fn fire_case(case: &Case, ambient_pressure_pa: Option<f64>) -> SdpsResult<St
             "motor.kind: the case has no motor (kind = \"none\") to fire".into(),
         )),
         MotorKind::Hybrid => {
-            let motor = super::motor_config::hybrid_motor(case)?;
+            let motor = crate::build::motor::hybrid_motor(case)?;
             let opts = StaticFireOptions {
                 ambient_pressure_pa: pa,
                 ..Default::default()
@@ -416,13 +416,13 @@ pub fn fire_case(case: &Case, ambient_pressure_pa: Option<f64>) -> SdpsResult<St
                 let exit = case
                     .motor
                     .nozzle_exit_station_m
-                    .unwrap_or_else(|| super::build::vehicle_length_m(case));
+                    .unwrap_or_else(|| crate::build::vehicle_length_m(case));
                 fire.curve.length_m = (exit - t.position_m).max(0.0);
             }
             Ok(fire)
         }
         MotorKind::ConstantThrust | MotorKind::Curve => {
-            let Some(super::motors::Motor::Curve(m)) = super::build::motor(case)? else {
+            let Some(crate::flight::motor::Motor::Curve(m)) = crate::build::motor(case)? else {
                 unreachable!("a curve kind builds a curve motor")
             };
             let mut fire = fire_curve(&m.curve, m.propellant_mass_kg);

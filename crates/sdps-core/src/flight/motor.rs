@@ -2,7 +2,7 @@
 //! curve (constant or from a file) whose propellant drains in proportion to the
 //! impulse delivered, and the vehicle's mass with that propellant on board.
 
-use super::hybrid_motor::HybridPropulsion;
+use super::hybrid::HybridPropulsion;
 use crate::dynamics::models::{MassModel, MassSample, Propulsion, PropulsionSample};
 use crate::propulsion::curve::ThrustCurve;
 use nalgebra::{Matrix3, Vector3};
@@ -136,7 +136,7 @@ impl Motor {
             Motor::Curve(m) => m.propellant_mass_kg,
             Motor::Hybrid(h) => {
                 let y = h.initial();
-                let mut d = [0.0; super::hybrid_motor::HYBRID_FLIGHT_STATES];
+                let mut d = [0.0; super::hybrid::HYBRID_FLIGHT_STATES];
                 h.evaluate(h.ignition_time_s - 1.0, &y, 101_325.0, &mut d)
                     .propellant_mass_kg
             }

@@ -1,137 +1,19 @@
-//! The hybrid motor's sections of a case (`[motor] kind = "hybrid"`):
-//! `[motor.tank]`, `[motor.injector]`, `[motor.grain]`, `[motor.nozzle]` and
-//! `motor.c_star_efficiency`; their checks, which name the key path
-//! (`motor.tank.n2o_mass_kg`, `motor.injector.cd`, ...: stable names for Monte
-//! Carlo), and the conversion to the propulsion model's configuration.
+//! The hybrid motor of a case: the checks of its sections, which name the key
+//! path (`motor.tank.n2o_mass_kg`, ...), and their conversion to the propulsion
+//! model's configuration ([`HybridMotorConfig`]) and to the model itself.
 //!
 //! Stations (`position_m`) are the fore ends of the tank's inside and of the
 //! grain, in m aft of the nose tip, as for vehicle components.
 
-use super::config::{Case, MotorConfig, MotorKind};
+use crate::case::motor::{FuelName, InjectorModelName, TankSection, DEFAULT_C_STAR_EFFICIENCY};
+use crate::case::{Case, MotorConfig};
 use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::grain::{self, GrainConfig, RegressionLaw};
 use crate::propulsion::n2o;
 use crate::propulsion::{
     HybridMotor, HybridMotorConfig, InjectorConfig, InjectorModel, NozzleConfig, TankConfig, TankFill,
 };
-use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-
-/// The self-pressurised N2O run tank. Give its inside as two of `volume_m3`,
-/// `inner_diameter_m`, `length_m` (a volume alone is taken as a cylinder of the
-/// vehicle's reference diameter, for placing the contents).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct TankSection {
-    /// Internal volume, m^3.
-    #[serde(default)]
-    pub volume_m3: Option<f64>,
-    /// Inner diameter, m.
-    #[serde(default)]
-    pub inner_diameter_m: Option<f64>,
-    /// Inner length, m.
-    #[serde(default)]
-    pub length_m: Option<f64>,
-    /// N2O loaded (liquid and vapour), kg.
-    pub n2o_mass_kg: f64,
-    /// Temperature of the saturated N2O at ignition, K (183 to 309.5 K).
-    pub temperature_k: f64,
-    /// Station of the fore end of the tank's inside, m aft of the nose tip.
-    pub position_m: f64,
-    /// Ratio of specific heats of the vapour blowdown after liquid runout.
-    #[serde(default = "default_vapour_gamma")]
-    pub vapour_gamma: f64,
-}
-
-fn default_vapour_gamma() -> f64 {
-    crate::propulsion::tank::DEFAULT_VAPOUR_GAMMA
-}
-
-/// Two-phase flow model of the injector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum InjectorModelName {
-    /// Single-phase incompressible liquid.
-    Spi,
-    /// Homogeneous equilibrium (isentropic flash, critical flow).
-    Hem,
-    /// Dyer's non-equilibrium blend of SPI and HEM (default).
-    #[default]
-    Dyer,
-}
-
-/// The injector plate: identical round holes.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct InjectorSection {
-    #[serde(default)]
-    pub model: InjectorModelName,
-    /// Number of holes.
-    pub holes: u32,
-    pub hole_diameter_m: f64,
-    /// Discharge coefficient of a hole, in (0, 1].
-    pub cd: f64,
-}
-
-/// Fuel of the grain (with N2O).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum FuelName {
-    /// Paraffin wax: rdot = 0.155 mm/s (G in kg/(m^2 s))^0.5, 924 kg/m^3.
-    Paraffin,
-    /// HTPB: Doran et al. (2007), 930 kg/m^3.
-    Htpb,
-}
-
-/// The fuel grain: `ports` identical cylindrical segments burning in parallel,
-/// each with one circular port (one port: the usual single-port grain).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct GrainSection {
-    pub propellant: FuelName,
-    /// Burning length, m.
-    pub length_m: f64,
-    /// Outer diameter of the fuel (of each segment), m.
-    pub outer_diameter_m: f64,
-    /// Initial port diameter, m.
-    pub port_diameter_m: f64,
-    #[serde(default = "one_port")]
-    pub ports: u32,
-    /// Station of the grain's fore end, m aft of the nose tip.
-    pub position_m: f64,
-    /// Override of the regression coefficient a, m/s per (kg/(m^2 s))^n.
-    #[serde(default)]
-    pub regression_a_si: Option<f64>,
-    /// Override of the regression exponent n.
-    #[serde(default)]
-    pub regression_n: Option<f64>,
-    /// Override of the fuel density, kg/m^3.
-    #[serde(default)]
-    pub density_kg_m3: Option<f64>,
-}
-
-fn one_port() -> u32 {
-    1
-}
-
-/// The nozzle (conical divergence).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct NozzleSection {
-    pub throat_diameter_m: f64,
-    pub exit_diameter_m: f64,
-    /// Divergence half-angle, deg (0 for an ideal bell; thrust factor (1 + cos a)/2).
-    #[serde(default = "default_half_angle")]
-    pub divergence_half_angle_deg: f64,
-}
-
-fn default_half_angle() -> f64 {
-    15.0
-}
-
-/// Default delivered / ideal c*.
-pub const DEFAULT_C_STAR_EFFICIENCY: f64 = 0.95;
 
 /// The tank's inside as a cylinder.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -270,7 +152,7 @@ pub fn hybrid_config(m: &MotorConfig, fallback_diameter_m: f64) -> SdpsResult<Hy
 
 /// Builds the motor model of a checked case (fills the tank, finds its runout).
 pub fn hybrid_motor(case: &Case) -> SdpsResult<HybridMotor> {
-    let config = hybrid_config(&case.motor, super::build::reference_diameter_m(case))?;
+    let config = hybrid_config(&case.motor, crate::case::derived::reference_diameter_m(case))?;
     HybridMotor::new(config).map_err(in_case)
 }
 
@@ -399,27 +281,6 @@ pub fn validate_hybrid(m: &MotorConfig) -> SdpsResult<()> {
     if let Some(eta) = m.c_star_efficiency {
         if !(eta.is_finite() && eta > 0.0 && eta <= 1.0) {
             return Err(SdpsError::invalid("motor.c_star_efficiency", eta, "a number in (0, 1]"));
-        }
-    }
-    Ok(())
-}
-
-/// Rejects hybrid sections in a motor of another kind.
-pub fn reject_hybrid_sections(m: &MotorConfig) -> SdpsResult<()> {
-    if m.kind == MotorKind::Hybrid {
-        return Ok(());
-    }
-    for (key, given) in [
-        ("tank", m.tank.is_some()),
-        ("injector", m.injector.is_some()),
-        ("grain", m.grain.is_some()),
-        ("nozzle", m.nozzle.is_some()),
-        ("c_star_efficiency", m.c_star_efficiency.is_some()),
-    ] {
-        if given {
-            return Err(SdpsError::Config(format!(
-                "motor.{key}: only used by kind = \"hybrid\""
-            )));
         }
     }
     Ok(())

@@ -9,11 +9,11 @@ use std::f64::consts::PI;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::build;
-use super::config::Case;
-use super::vehicle_config::ComponentShape;
-use super::vehicle_model::ComponentMass;
-use super::vehicle_parts::{vehicle_parts, PartKind, VehicleParts};
+use crate::build;
+use crate::case::Case;
+use crate::case::vehicle::ComponentShape;
+use crate::build::component_mass::ComponentMass;
+use crate::build::parts::{vehicle_parts, PartKind, VehicleParts};
 use crate::aero::MachTable;
 use crate::dynamics::models::{MassSample, PropulsionSample};
 use crate::error::SdpsResult;

@@ -3,8 +3,19 @@
 //! JSON, which is how Python passes a dict), then checked by [`Case::validate`],
 //! which names the key path, the value and what was expected for every mistake.
 //!
+//! This room holds the types, the parsing, the checks of values that need
+//! nothing but the case ([`check`]) and the quantities derived from it alone
+//! ([`derived`]). It builds no model and reads no file but the case itself:
+//! that is [`crate::build`]'s job (which also owns [`Case::from_path`] and
+//! [`Case::validate`], because some checks convert components and motor sections).
+//!
 //! Angles in case files are in degrees and say so in the key; everything else
 //! is SI. Relative file paths are resolved against the case file's folder.
+
+pub mod check;
+pub mod derived;
+pub mod motor;
+pub mod vehicle;
 
 use crate::env::GravityModel;
 use crate::error::{SdpsError, SdpsResult};
@@ -221,7 +232,7 @@ pub struct VehicleConfig {
     /// The vehicle as an ordered list of components (nose, tubes, fins, point
     /// masses, propellant parts ...), stations in m aft of the nose tip.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub components: Vec<super::vehicle_config::ComponentConfig>,
+    pub components: Vec<vehicle::ComponentConfig>,
     /// Extra or replaced materials for the components: name = density in kg/m^3.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub materials: std::collections::BTreeMap<String, f64>,
@@ -370,16 +381,16 @@ pub struct MotorConfig {
     pub misalignment_deg: [f64; 2],
     /// Hybrid motor: the N2O run tank.
     #[serde(default)]
-    pub tank: Option<super::motor_config::TankSection>,
+    pub tank: Option<motor::TankSection>,
     /// Hybrid motor: the injector.
     #[serde(default)]
-    pub injector: Option<super::motor_config::InjectorSection>,
+    pub injector: Option<motor::InjectorSection>,
     /// Hybrid motor: the fuel grain.
     #[serde(default)]
-    pub grain: Option<super::motor_config::GrainSection>,
+    pub grain: Option<motor::GrainSection>,
     /// Hybrid motor: the nozzle.
     #[serde(default)]
-    pub nozzle: Option<super::motor_config::NozzleSection>,
+    pub nozzle: Option<motor::NozzleSection>,
     /// Hybrid motor: delivered / ideal c* (default 0.95).
     #[serde(default)]
     pub c_star_efficiency: Option<f64>,
@@ -514,26 +525,9 @@ impl Default for SimulationConfig {
 }
 
 impl Case {
-    /// Reads and checks a case file.
-    pub fn from_path(path: &Path) -> SdpsResult<Case> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SdpsError::file(path, None, format!("cannot read the case file: {e}")))?;
-        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        let case = if is_json {
-            Self::from_json_str(&text, &base)
-        } else {
-            Self::from_toml_str(&text, &base)
-        }
-        .map_err(|e| match e {
-            SdpsError::Config(msg) => SdpsError::Config(format!("{}: {msg}", path.display())),
-            other => other,
-        })?;
-        Ok(case)
-    }
-
-    /// Parses and checks TOML text; `base_dir` resolves relative file paths.
-    pub fn from_toml_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
+    /// Parses TOML text without checking its values; `base_dir` resolves
+    /// relative file paths. [`Case::from_toml_str`] parses and checks.
+    pub fn parse_toml_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
         let de = toml::Deserializer::new(text);
         let mut case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
@@ -544,12 +538,11 @@ impl Case {
             config_error(&path, inner.message(), line)
         })?;
         case.base_dir = base_dir.to_path_buf();
-        case.validate()?;
         Ok(case)
     }
 
-    /// Parses and checks JSON text (how the Python API passes a dict).
-    pub fn from_json_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
+    /// Parses JSON text (how the Python API passes a dict) without checking its values.
+    pub fn parse_json_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
         let mut de = serde_json::Deserializer::from_str(text);
         let mut case: Case = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
@@ -560,7 +553,6 @@ impl Case {
             config_error(&path, &msg, None)
         })?;
         case.base_dir = base_dir.to_path_buf();
-        case.validate()?;
         Ok(case)
     }
 

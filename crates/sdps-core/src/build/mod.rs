@@ -1,0 +1,321 @@
+//! From a case to models: the only room that reads both the case ([`crate::case`])
+//! and the physics modules, and the only one that reads data files (tables,
+//! curves, soundings). It checks a case ([`Case::validate`]), converts its
+//! components ([`parts`]) and motor sections ([`motor`]) and builds the
+//! environment, mass, aerodynamics, propulsion and recovery of a
+//! [`FlightSetup`]. File errors surface here, before the flight starts.
+
+mod aero;
+pub mod component_mass;
+mod mass;
+pub mod motor;
+pub mod parts;
+
+pub use aero::{aerodynamics, dry_cg_station_m, estimated_aerodynamics};
+pub use mass::{hybrid_mass, mass};
+// Derived quantities, re-exported where the builders used to define them.
+pub use crate::case::derived::{inertia_tensor, pad, propellant_mass_kg, reference_area_m2, reference_diameter_m};
+
+use crate::case::*;
+use crate::dynamics::earth_frame::EarthFrame;
+use crate::dynamics::eom::{DynamicsOptions, Environment};
+use crate::env::earth::{EarthShape, WGS84_OMEGA_RAD_S};
+use crate::env::{Atmosphere, Gravity, LaunchDayOffsets, Sounding, StandardAtmosphere, Wind, WindProfile};
+use crate::error::{SdpsError, SdpsResult};
+use crate::flight::history::PadFrame;
+use crate::flight::hybrid::HybridPropulsion;
+use crate::flight::motor::{BurnPhase, CurveMotor, Motor};
+use crate::flight::{Flight, FlightSetup, Parachute};
+use crate::integrate::IntegratorSettings;
+use crate::propulsion::curve::ThrustCurve;
+use nalgebra::Vector3;
+use parts::vehicle_parts;
+use std::path::Path;
+
+/// Default radius of the spherical Earth: the IUGG mean radius R1, m.
+pub const DEFAULT_SPHERE_RADIUS_M: f64 = 6_371_008.8;
+
+impl Case {
+    /// Reads and checks a case file (TOML, or JSON by its extension).
+    pub fn from_path(path: &Path) -> SdpsResult<Case> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SdpsError::file(path, None, format!("cannot read the case file: {e}")))?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let case = if is_json {
+            Self::from_json_str(&text, &base)
+        } else {
+            Self::from_toml_str(&text, &base)
+        }
+        .map_err(|e| match e {
+            SdpsError::Config(msg) => SdpsError::Config(format!("{}: {msg}", path.display())),
+            other => other,
+        })?;
+        Ok(case)
+    }
+
+    /// Parses and checks TOML text; `base_dir` resolves relative file paths.
+    pub fn from_toml_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
+        let case = Case::parse_toml_str(text, base_dir)?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// Parses and checks JSON text (how the Python API passes a dict).
+    pub fn from_json_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
+        let case = Case::parse_json_str(text, base_dir)?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// Checks every value of the case against its valid range, section by
+    /// section in the case file's order (the first mistake is reported).
+    pub fn validate(&self) -> SdpsResult<()> {
+        self.validate_launch()?;
+        self.validate_environment()?;
+        self.validate_vehicle()?;
+        self.validate_aerodynamics()?;
+        self.validate_motor(motor::validate_hybrid)?;
+        self.validate_recovery()?;
+        // Components last: their propellant is checked against the motor section.
+        vehicle_parts(self)?;
+        self.validate_simulation()
+    }
+}
+
+/// Environment of the flight.
+pub fn environment(case: &Case) -> SdpsResult<Environment> {
+    let e = &case.environment;
+    let standard = StandardAtmosphere::with_offsets(&LaunchDayOffsets {
+        temperature_offset_k: e.atmosphere.temperature_offset_k,
+        sea_level_pressure_pa: e.atmosphere.sea_level_pressure_pa,
+    })?;
+    let mut atmosphere = Atmosphere::Standard(standard);
+    let w = &e.wind;
+    let wind = if let Some(file) = &w.sounding {
+        let sounding = Sounding::from_csv_path(&case.resolve(file))?;
+        if let Some(tab) = sounding.atmosphere {
+            atmosphere = Atmosphere::Tabulated(tab);
+        }
+        Wind::Profile(sounding.wind)
+    } else if let Some(rows) = &w.profile {
+        let rows: Vec<(f64, f64, f64)> = rows.iter().map(|r| (r[0], r[1], r[2])).collect();
+        Wind::Profile(WindProfile::from_speed_direction("environment.wind.profile", &rows)?)
+    } else if let (Some(exponent), Some(h_ref)) = (w.exponent, w.reference_height_m) {
+        Wind::power_law(
+            w.speed_m_s.unwrap_or(0.0),
+            h_ref,
+            exponent,
+            w.from_deg.unwrap_or(0.0),
+            case.launch.elevation_m,
+        )?
+    } else if let (Some(speed), Some(from)) = (w.speed_m_s, w.from_deg) {
+        Wind::constant(speed, from)?
+    } else {
+        Wind::Calm
+    };
+    let omega = if e.earth_rotation { WGS84_OMEGA_RAD_S } else { 0.0 };
+    let (earth, shape) = match e.earth {
+        EarthKind::Wgs84 => (
+            EarthFrame::Round {
+                shape: EarthShape::Wgs84,
+                omega_rad_s: omega,
+            },
+            EarthShape::Wgs84,
+        ),
+        EarthKind::Sphere => {
+            let shape = EarthShape::Sphere {
+                radius_m: e.sphere_radius_m.unwrap_or(DEFAULT_SPHERE_RADIUS_M),
+            };
+            (
+                EarthFrame::Round {
+                    shape,
+                    omega_rad_s: omega,
+                },
+                shape,
+            )
+        }
+        EarthKind::Flat => (EarthFrame::Flat { origin: pad(case) }, EarthShape::Wgs84),
+    };
+    Ok(Environment {
+        atmosphere,
+        wind,
+        gravity: Gravity {
+            model: e.gravity,
+            shape,
+            omega_rad_s: earth.omega_rad_s(),
+        },
+        earth,
+    })
+}
+
+/// Overall length of the vehicle, m (given, or the furthest station the case mentions).
+pub fn vehicle_length_m(case: &Case) -> f64 {
+    case.vehicle.length_m.unwrap_or_else(|| {
+        let components = vehicle_parts(case).ok().flatten().map(|p| p.aft_station_m());
+        [
+            case.vehicle.mass.as_ref().map(|m| m.cg_station_m * 2.0),
+            components,
+            case.motor.nozzle_exit_station_m,
+            case.motor.propellant_cg_station_m,
+        ]
+        .into_iter()
+        .flatten()
+        .fold(0.0, f64::max)
+    })
+}
+
+/// Station → body-axis position on the axis.
+pub(crate) fn on_axis(station_m: f64) -> Vector3<f64> {
+    Vector3::new(-station_m, 0.0, 0.0)
+}
+
+/// Thrust along +x tilted by the misalignment: pitch toward -z (nose up), yaw toward +y.
+fn thrust_direction(m: &MotorConfig) -> Vector3<f64> {
+    let (pitch, yaw) = (m.misalignment_deg[0].to_radians(), m.misalignment_deg[1].to_radians());
+    Vector3::new(pitch.cos() * yaw.cos(), yaw.sin(), -pitch.sin() * yaw.cos()).normalize()
+}
+
+/// The motor, or None for a case without one.
+pub fn motor(case: &Case) -> SdpsResult<Option<Motor>> {
+    let m = &case.motor;
+    let curve = match m.kind {
+        MotorKind::None => return Ok(None),
+        MotorKind::Hybrid => {
+            let model = motor::hybrid_motor(case)?;
+            let exit = on_axis(m.nozzle_exit_station_m.unwrap_or_else(|| vehicle_length_m(case)));
+            return Ok(Some(Motor::Hybrid(Box::new(HybridPropulsion::new(
+                model,
+                m.ignition_time_s,
+                exit,
+                thrust_direction(m),
+            )?))));
+        }
+        MotorKind::ConstantThrust => ThrustCurve::constant(
+            m.thrust_n.unwrap_or(0.0),
+            m.burn_time_s.unwrap_or(0.0),
+            propellant_mass_kg(case),
+        )?,
+        MotorKind::Curve => {
+            let path = case.resolve(m.file.as_deref().unwrap_or_default());
+            let curves = crate::propulsion::curve::load_file(&path)?;
+            match &m.designation {
+                Some(name) => crate::propulsion::curve::select(&curves, name)
+                    .map_err(|e| SdpsError::Config(format!("motor.designation: {e}")))?
+                    .clone(),
+                None => curves
+                    .into_iter()
+                    .next()
+                    .ok_or_else(|| SdpsError::file(&path, None, "no motor in the file"))?,
+            }
+        }
+    };
+    // Propellant in the vehicle's components, else the case's propellant mass,
+    // win over the one the curve file states.
+    let in_components = vehicle_parts(case)?
+        .filter(|p| p.holds_propellant())
+        .map(|p| p.oxidizer_mass_kg + p.fuel_mass_kg);
+    let propellant = if let Some(mp) = in_components {
+        mp
+    } else if m.propellant_mass_kg.is_some() || m.oxidizer_mass_kg.is_some() || m.fuel_mass_kg.is_some() {
+        propellant_mass_kg(case)
+    } else {
+        curve.propellant_mass_kg
+    };
+    let direction = thrust_direction(m);
+    let length = vehicle_length_m(case);
+    let nominal = curve.average_thrust_n();
+    Ok(Some(Motor::Curve(
+        CurveMotor {
+            curve,
+            ignition_time_s: m.ignition_time_s,
+            propellant_mass_kg: propellant,
+            nozzle_exit_body_m: on_axis(m.nozzle_exit_station_m.unwrap_or(length)),
+            thrust_direction_body: direction,
+            thrust_scale: 1.0,
+            cutoff_s: f64::INFINITY,
+            nominal_thrust_n: nominal,
+            phase: BurnPhase::Burning,
+        }
+        .with_initial_phase(),
+    )))
+}
+
+impl FlightSetup {
+    /// Builds the models of a checked case.
+    pub fn from_case(case: &Case) -> SdpsResult<Self> {
+        let env = environment(case)?;
+        let shape = match env.earth {
+            EarthFrame::Round { shape, .. } => shape,
+            EarthFrame::Flat { .. } => EarthShape::Wgs84,
+        };
+        let diameter = case
+            .vehicle
+            .reference_diameter_m
+            .unwrap_or_else(|| (4.0 * reference_area_m2(case) / std::f64::consts::PI).sqrt());
+        let pad = PadFrame::new(
+            pad(case),
+            shape,
+            matches!(env.earth, EarthFrame::Flat { .. }),
+            diameter,
+        );
+        let parachutes = case
+            .recovery
+            .parachutes
+            .iter()
+            .map(|p| {
+                let cds = p.cds_m2.unwrap_or_else(|| {
+                    let d = p.diameter_m.unwrap_or(0.0);
+                    p.cd.unwrap_or(0.0) * std::f64::consts::PI * d * d / 4.0
+                });
+                let area_per_cd = if let Some(cd) = p.cd { cds / cd } else { cds };
+                Parachute {
+                    name: p.name.clone(),
+                    cds_m2: cds,
+                    cys_m2: p.cy * area_per_cd,
+                    trigger: p.trigger,
+                    delay_s: p.delay_s,
+                    altitude_agl_m: p.altitude_m.unwrap_or(0.0),
+                    time_s: p.time_s.unwrap_or(0.0),
+                    works: true,
+                }
+            })
+            .collect();
+        let s = &case.simulation;
+        Ok(FlightSetup {
+            name: case.name.clone(),
+            mass: mass(case)?,
+            aero: aerodynamics(case)?,
+            motor: motor(case)?,
+            env,
+            parachutes,
+            pad,
+            rail: case
+                .launch
+                .rail
+                .as_ref()
+                .map(|r| (r.length_m, r.elevation_deg, r.azimuth_deg)),
+            initial: case.initial.clone(),
+            options: DynamicsOptions {
+                suppress_aero_angles_until_s: s.suppress_aero_angles_s,
+                suppress_wind_until_s: s.suppress_wind_s,
+            },
+            integrator: s.integrator,
+            settings: IntegratorSettings {
+                step_s: s.step_s,
+                rtol: s.rtol,
+                atol: s.atol,
+                min_step_s: 1e-10,
+                max_step_s: s.max_step_s,
+            },
+            max_time_s: s.max_time_s,
+            output_step_s: s.output_step_s,
+            stop_at_ground: s.stop == StopCondition::Ground,
+        })
+    }
+}
+
+/// Builds and flies a case, recording the history.
+pub fn simulate(case: &Case) -> SdpsResult<Flight> {
+    Ok(FlightSetup::from_case(case)?.run(true))
+}
