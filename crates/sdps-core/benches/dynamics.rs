@@ -8,14 +8,14 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use sdps_core::aero::{CoefficientScale, MachTable, TableAero};
 use sdps_core::dynamics::eom::{DynamicsOptions, Environment, SixDof};
-use sdps_core::dynamics::models::MassSample;
 use sdps_core::dynamics::state::RigidBodyState;
 use sdps_core::dynamics::EarthFrame;
 use sdps_core::env::earth::Geodetic;
 use sdps_core::env::{Atmosphere, Gravity, GravityModel, Wind};
 use sdps_core::integrate::{Integrator, IntegratorKind, IntegratorSettings, OdeSystem};
 use sdps_core::propulsion::curve::ThrustCurve;
-use sdps_core::sim::motors::{BurnPhase, CurveMotor, DryPlusPropellant};
+use sdps_core::flight::motor::{BurnPhase, CurveMotor};
+use sdps_core::vehicle::{MassProperties, PropellantPart, VehicleMass};
 use std::path::Path;
 
 const TABLE: &str = "mach,cd,cn_alpha_per_rad,cp_station_m,cmq\n\
@@ -49,14 +49,15 @@ fn bench(c: &mut Criterion) {
         nominal_thrust_n: 2500.0,
         phase: BurnPhase::Burning,
     };
-    let mass = DryPlusPropellant {
-        dry: MassSample {
-            mass_kg: 36.0,
-            cg_body_m: Vector3::new(-2.2, 0.0, 0.0),
-            inertia_kg_m2: Matrix3::from_diagonal(&Vector3::new(0.25, 45.0, 45.0)),
-            inertia_rate_kg_m2_s: Matrix3::zeros(),
-        },
-        propellant_cg_body_m: Vector3::new(-2.6, 0.0, 0.0),
+    let mass = VehicleMass {
+        dry: MassProperties::new(
+            36.0,
+            Vector3::new(-2.2, 0.0, 0.0),
+            Matrix3::from_diagonal(&Vector3::new(0.25, 45.0, 45.0)),
+        ),
+        parts: vec![PropellantPart::Point { station_m: 2.6 }],
+        oxidizer_mass_kg: 0.0,
+        fuel_mass_kg: 0.0,
     };
     let mut sys = SixDof {
         env: &env,

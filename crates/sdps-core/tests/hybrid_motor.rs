@@ -237,7 +237,7 @@ fn mass_model_rates_match_the_motor_flows() {
     let sdps_core::sim::motors::Motor::Hybrid(h) = setup.motor.as_ref().unwrap() else {
         unreachable!()
     };
-    let mass = sdps_core::sim::build::hybrid_mass(&case).unwrap();
+    let mass = sdps_core::build::mass(&case).unwrap();
     use sdps_core::dynamics::models::Propulsion;
     let mut y = h.initial();
     let runout = h.motor.tank.runout;

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
-use sdps_core::dynamics::models::{MassSample, Propulsion};
+use sdps_core::dynamics::models::{MassModel, MassSample};
 use sdps_core::sim::vehicle_parts::vehicle_parts;
 use sdps_core::sim::vehicle_report::vehicle_report;
 use sdps_core::sim::{build, Case, FlightSetup};

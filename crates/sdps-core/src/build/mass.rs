@@ -1,81 +1,148 @@
-//! The mass model of a case.
+//! The mass model of a case: one [`VehicleMass`] over the empty vehicle and
+//! the propellant parts, whichever the case gives. The whole decision is here:
+//!
+//! | empty vehicle from        | motor                        | propellant parts                                  |
+//! |---------------------------|------------------------------|---------------------------------------------------|
+//! | components with a grain/tank | constant thrust or curve  | `[Grain, Tank]` from the components                |
+//! | components or `vehicle.mass` | hybrid                    | `[Tank, Grain]` from `[motor.tank]`/`[motor.grain]` at their stations |
+//! | components or `vehicle.mass` | constant thrust or curve  | `[Point]` at `motor.propellant_cg_station_m`      |
+//! | either                    | none                         | none                                              |
 
-use super::component_mass::{sample, ComponentMass};
-use super::parts::vehicle_parts;
+use super::motor::{hybrid_config, tank_geometry};
 use super::on_axis;
+use super::parts::vehicle_parts;
 use crate::case::derived::{inertia_tensor, propellant_mass_kg, reference_diameter_m};
 use crate::case::{Case, MotorKind};
-use crate::dynamics::models::{MassModel, MassSample};
 use crate::error::{SdpsError, SdpsResult};
-use crate::flight::hybrid::HybridMass;
-use crate::flight::motor::DryPlusPropellant;
-use nalgebra::Matrix3;
+use crate::propulsion::{HybridMotor, TankState};
+use crate::vehicle::{FuelGrain, MassProperties, OxidizerTank, PropellantPart, VehicleMass};
 
-/// The dry vehicle plus the hybrid motor's tank contents and grain, placed
-/// where the motor section puts them (for cases with `vehicle.mass`).
-pub fn hybrid_mass(case: &Case) -> SdpsResult<HybridMass> {
-    let m = case
-        .vehicle
-        .mass
-        .as_ref()
-        .ok_or_else(|| SdpsError::Config("vehicle.mass: missing".into()))?;
-    let dry = crate::vehicle::MassProperties::new(m.mass_kg, on_axis(m.cg_station_m), inertia_tensor(m));
+/// The empty vehicle: the rigid components composed, or `vehicle.mass`.
+fn dry_vehicle(case: &Case) -> SdpsResult<MassProperties> {
+    match (vehicle_parts(case)?, &case.vehicle.mass) {
+        (Some(parts), _) => {
+            let dry = parts.fixed_mass_properties()?;
+            if parts.holds_propellant() && !(dry.mass_kg > 0.0 && dry.mass_kg.is_finite()) {
+                return Err(SdpsError::Config(
+                    "vehicle.components: the vehicle needs at least one rigid component with mass".into(),
+                ));
+            }
+            Ok(dry)
+        }
+        (None, Some(m)) => Ok(MassProperties::new(
+            m.mass_kg,
+            on_axis(m.cg_station_m),
+            inertia_tensor(m),
+        )),
+        (None, None) => Err(SdpsError::Config("vehicle.mass: missing".into())),
+    }
+}
+
+/// The hybrid motor's tank and grain, placed where `[motor.tank]` and
+/// `[motor.grain]` put them, with the tank densities of the filled motor.
+fn hybrid_parts(case: &Case) -> SdpsResult<(Vec<PropellantPart>, f64, f64)> {
     let (Some(t), Some(g)) = (&case.motor.tank, &case.motor.grain) else {
         return Err(SdpsError::Config(
             "motor.tank: missing: kind = \"hybrid\" needs [motor.tank] and [motor.grain]".into(),
         ));
     };
-    let geometry = super::motor::tank_geometry(t, reference_diameter_m(case))?;
-    let config = super::motor::hybrid_config(&case.motor, reference_diameter_m(case))?;
-    Ok(HybridMass {
-        dry,
-        tank: crate::vehicle::OxidizerTank::new(t.position_m, geometry.length_m, geometry.inner_radius_m),
-        grain: crate::vehicle::FuelGrain::new(
-            g.position_m,
-            g.length_m,
-            g.outer_diameter_m / 2.0,
-            config.grain.fuel_density_kg_m3 * g.ports as f64,
-        ),
-    })
+    let d_ref = reference_diameter_m(case);
+    let geometry = tank_geometry(t, d_ref)?;
+    let config = hybrid_config(&case.motor, d_ref)?;
+    let tank = OxidizerTank::new(t.position_m, geometry.length_m, geometry.inner_radius_m);
+    let grain = FuelGrain::new(
+        g.position_m,
+        g.length_m,
+        g.outer_diameter_m / 2.0,
+        config.grain.fuel_density_kg_m3 * g.ports as f64,
+    );
+    // The filled tank at ignition: its liquid and vapour densities, for the
+    // proportional drain of a query that brings no motor state.
+    let motor = HybridMotor::new(config).map_err(super::motor::in_case)?;
+    let initial = motor.initial_state();
+    let contents = motor.tank.evaluate(&TankState {
+        n2o_mass_kg: initial[0],
+        internal_energy_j: initial[1],
+    })?;
+    let liquid_volume = contents.liquid_mass_kg / contents.liquid_density_kg_m3;
+    let vapour_volume = geometry.volume_m3 - liquid_volume;
+    let vapour_density = if vapour_volume > 0.0 {
+        contents.vapour_mass_kg / vapour_volume
+    } else {
+        0.0
+    };
+    let fuel = motor.config.grain.fuel_mass_kg(motor.config.grain.initial_port_radius_m);
+    Ok((
+        vec![
+            PropellantPart::Tank {
+                tank,
+                liquid_density_kg_m3: contents.liquid_density_kg_m3,
+                vapour_density_kg_m3: vapour_density,
+            },
+            PropellantPart::Grain {
+                grain,
+                initial_port_radius_m: g.port_diameter_m / 2.0,
+            },
+        ],
+        contents.liquid_mass_kg + contents.vapour_mass_kg,
+        fuel,
+    ))
 }
 
-/// Mass model: the components with their propellant parts
-/// ([`ComponentMass`]); a hybrid motor's own tank and grain on `vehicle.mass`
-/// ([`HybridMass`]); or the dry vehicle (given or composed from components)
-/// plus the propellant as a draining point mass.
-pub fn mass(case: &Case) -> SdpsResult<Box<dyn MassModel>> {
-    let parts = vehicle_parts(case)?;
-    if case.motor.kind == MotorKind::Hybrid && parts.is_none() {
-        return Ok(Box::new(hybrid_mass(case)?));
+/// The mass model of a checked case (see the module docs for the decision).
+pub fn mass(case: &Case) -> SdpsResult<VehicleMass> {
+    let dry = dry_vehicle(case)?;
+    if case.motor.kind == MotorKind::None {
+        return Ok(VehicleMass::dry_only(dry));
     }
-    let (dry, dry_station) = match (parts, &case.vehicle.mass) {
-        (Some(parts), _) if parts.holds_propellant() => return Ok(Box::new(ComponentMass::from_parts(&parts)?)),
-        (Some(parts), _) => {
-            let props = parts.fixed_mass_properties()?;
-            (sample(&props, Matrix3::zeros()), props.cg_station_m())
+    if case.motor.kind == MotorKind::Hybrid {
+        let (parts, oxidizer, fuel) = hybrid_parts(case)?;
+        return Ok(VehicleMass {
+            dry,
+            parts,
+            oxidizer_mass_kg: oxidizer,
+            fuel_mass_kg: fuel,
+        });
+    }
+    if let Some(parts) = vehicle_parts(case)?.filter(|p| p.holds_propellant()) {
+        // Grain before tank, whatever the components' order.
+        let mut list = Vec::new();
+        if let Some((_, grain, port_radius_m)) = parts.grain() {
+            list.push(PropellantPart::Grain {
+                grain,
+                initial_port_radius_m: port_radius_m,
+            });
         }
-        (None, Some(m)) => (
-            MassSample {
-                mass_kg: m.mass_kg,
-                cg_body_m: on_axis(m.cg_station_m),
-                inertia_kg_m2: inertia_tensor(m),
-                inertia_rate_kg_m2_s: Matrix3::zeros(),
-            },
-            m.cg_station_m,
-        ),
-        (None, None) => return Err(SdpsError::Config("vehicle.mass: missing".into())),
-    };
-    let station = case.motor.propellant_cg_station_m.unwrap_or(dry_station);
-    if propellant_mass_kg(case) > 0.0
-        && case.motor.propellant_cg_station_m.is_none()
-        && case.motor.kind != MotorKind::None
-    {
+        if let Some((_, tank, liquid, vapour)) = parts.tank() {
+            list.push(PropellantPart::Tank {
+                tank,
+                liquid_density_kg_m3: liquid,
+                vapour_density_kg_m3: vapour,
+            });
+        }
+        return Ok(VehicleMass {
+            dry,
+            parts: list,
+            oxidizer_mass_kg: parts.oxidizer_mass_kg,
+            fuel_mass_kg: parts.fuel_mass_kg,
+        });
+    }
+    if propellant_mass_kg(case) > 0.0 && case.motor.propellant_cg_station_m.is_none() {
         return Err(SdpsError::Config(
             "motor.propellant_cg_station_m: missing: where the propellant sits (m aft of the nose tip)".into(),
         ));
     }
-    Ok(Box::new(DryPlusPropellant {
+    let station = case.motor.propellant_cg_station_m.unwrap_or(dry.cg_station_m());
+    Ok(VehicleMass {
         dry,
-        propellant_cg_body_m: on_axis(station),
-    }))
+        parts: vec![PropellantPart::Point { station_m: station }],
+        oxidizer_mass_kg: 0.0,
+        fuel_mass_kg: 0.0,
+    })
+}
+
+/// The mass model of a hybrid case (the same as [`mass`]).
+#[deprecated(note = "use build::mass, which handles every motor kind")]
+pub fn hybrid_mass(case: &Case) -> SdpsResult<VehicleMass> {
+    mass(case)
 }

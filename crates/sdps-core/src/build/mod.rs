@@ -6,12 +6,12 @@
 //! [`FlightSetup`]. File errors surface here, before the flight starts.
 
 mod aero;
-pub mod component_mass;
 mod mass;
 pub mod motor;
 pub mod parts;
 
 pub use aero::{aerodynamics, dry_cg_station_m, estimated_aerodynamics};
+#[allow(deprecated)]
 pub use mass::{hybrid_mass, mass};
 // Derived quantities, re-exported where the builders used to define them.
 pub use crate::case::derived::{inertia_tensor, pad, propellant_mass_kg, reference_area_m2, reference_diameter_m};
@@ -284,7 +284,7 @@ impl FlightSetup {
         let s = &case.simulation;
         Ok(FlightSetup {
             name: case.name.clone(),
-            mass: mass(case)?,
+            mass: Box::new(mass(case)?),
             aero: aerodynamics(case)?,
             motor: motor(case)?,
             env,

@@ -81,7 +81,7 @@ pub fn tank_geometry(t: &TankSection, fallback_diameter_m: f64) -> SdpsResult<Ta
 }
 
 /// Renames a propulsion-model field ("tank.n2o_mass_kg") to its case key.
-fn in_case(e: SdpsError) -> SdpsError {
+pub(crate) fn in_case(e: SdpsError) -> SdpsError {
     match e {
         SdpsError::InvalidValue { field, value, expected } if !field.starts_with("motor.") => SdpsError::InvalidValue {
             field: format!("motor.{field}"),

@@ -19,7 +19,7 @@
 //! Propellant parts: one `fuel_grain` (its mass is the motor's fuel) and one
 //! `oxidizer_tank` (the contents only; its walls are a `tube` of their own,
 //! and the oxidizer mass is `motor.oxidizer_mass_kg`). Their state during the
-//! burn is computed by [`crate::build::component_mass::ComponentMass`].
+//! burn is computed by [`crate::vehicle::VehicleMass`].
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};

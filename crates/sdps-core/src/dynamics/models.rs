@@ -279,7 +279,7 @@ pub struct PropulsionSample {
 /// through which a motor model that integrates its own tank and grain (the
 /// hybrid motor) drives the vehicle's oxidizer tank and fuel grain components
 /// (`vehicle.components` with shape `oxidizer_tank` and `fuel_grain`; see
-/// `sim::vehicle_model::ComponentMass`). Geometry stays with the vehicle: the
+/// `vehicle::VehicleMass`). Geometry stays with the vehicle: the
 /// motor reports only masses, the liquid density and the port radius, and
 /// their time derivatives, from which the mass model gets mass, CG, inertia
 /// and the inertia rate analytically.
@@ -288,10 +288,10 @@ pub struct PropulsionSample {
 ///   rest of the tank. `oxidizer_liquid_kg` + `oxidizer_vapour_kg` is the
 ///   oxidizer on board; the rates are d/dt of each (negative while draining;
 ///   the vapour mass grows while liquid evaporates into the growing ullage).
-/// - Fuel: a single circular port of radius `port_radius_m` through a grain
-///   whose outer diameter and length the vehicle component gives. A grain of
-///   N ports of radius r is reported as the single port of equal area,
-///   √N · r (rate √N · ṙ).
+/// - Fuel: the radius `port_radius_m` of the circular port of each of the
+///   grain's segments (a grain of N ports is N equal segments, each with its
+///   own port of radius r and outer radius R: see [`crate::propulsion::grain`]);
+///   the mass model lumps the N segments on the axis, N ρ π (R² − r²) L.
 ///
 /// A thrust-curve motor leaves [`PropulsionSample::propellant`] as `None` and
 /// the mass model drains oxidizer and fuel in proportion to the impulse.

@@ -1,8 +1,7 @@
 //! The hybrid motor in flight: [`HybridPropulsion`] puts the coupled model
 //! ([`crate::propulsion::HybridMotor`]) behind the [`Propulsion`] trait, its
-//! states integrated by the flight integrator, and [`HybridMass`] places the
-//! tank contents and the grain it reports on the vehicle (the mass model of
-//! `vehicle.mass` cases).
+//! states integrated by the flight integrator. The tank contents and the grain
+//! it reports are placed on the vehicle by [`crate::vehicle::VehicleMass`].
 //!
 //! Integrated states ([`HYBRID_FLIGHT_STATES`]), after the rigid body's:
 //! 0. tank N2O mass, kg; 1. tank internal energy, J; 2. port radius, m (the
@@ -14,9 +13,8 @@ use std::sync::OnceLock;
 
 use nalgebra::Vector3;
 
-use crate::dynamics::models::{MassModel, MassSample, PropellantState, Propulsion, PropulsionSample};
+use crate::dynamics::models::{PropellantState, Propulsion, PropulsionSample};
 use crate::propulsion::{HybridMotor, HybridOutput, TankPhase, TankState, HYBRID_STATE_COUNT};
-use crate::vehicle::{FuelGrain, MassProperties, MassState, OxidizerTank, TankContents};
 
 /// States a [`HybridPropulsion`] integrates.
 pub const HYBRID_FLIGHT_STATES: usize = HYBRID_STATE_COUNT + 3;
@@ -221,58 +219,5 @@ impl Propulsion for HybridPropulsion {
 
     fn fault(&self) -> Option<String> {
         self.fault.get().cloned()
-    }
-}
-
-/// The dry vehicle (`vehicle.mass`) plus the motor's propellant where the motor
-/// section puts it: the tank contents as a liquid column against the aft end
-/// under a uniform vapour ([`OxidizerTank`]), the grain as a hollow cylinder
-/// whose port grows ([`FuelGrain`]; several ports are lumped on the axis: their
-/// mass is right, their roll inertia slightly low). Mass, CG, inertia and their
-/// rates follow from [`MassState`]'s exact composition.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HybridMass {
-    pub dry: MassProperties,
-    pub tank: OxidizerTank,
-    pub grain: FuelGrain,
-}
-
-impl HybridMass {
-    /// Mass properties of dry vehicle + propellant and their rates.
-    #[inline]
-    pub fn state(&self, p: &PropellantState) -> MassState {
-        let contents = TankContents {
-            liquid_mass_kg: p.oxidizer_liquid_kg.max(0.0),
-            vapour_mass_kg: p.oxidizer_vapour_kg.max(0.0),
-            liquid_density_kg_m3: p.liquid_density_kg_m3,
-            liquid_mass_rate_kg_s: p.oxidizer_liquid_rate_kg_s,
-            vapour_mass_rate_kg_s: p.oxidizer_vapour_rate_kg_s,
-            liquid_density_rate_kg_m3_s: p.liquid_density_rate_kg_m3_s,
-        };
-        let r = p.port_radius_m.clamp(0.0, self.grain.outer_radius_m);
-        let rdot = if r < self.grain.outer_radius_m {
-            p.port_radius_rate_m_s
-        } else {
-            0.0
-        };
-        MassState::constant(self.dry) + self.tank.state_unchecked(&contents) + self.grain.state_unchecked(r, rdot)
-    }
-}
-
-impl MassModel for HybridMass {
-    #[inline]
-    fn mass_at(&self, _t_s: f64, _states: &[f64], propulsion: &PropulsionSample) -> MassSample {
-        // A hybrid motor always reports its propellant; a failed evaluation
-        // (which ends the flight) leaves the dry vehicle.
-        let s = match &propulsion.propellant {
-            Some(p) => self.state(p),
-            None => MassState::constant(self.dry),
-        };
-        MassSample {
-            mass_kg: s.props.mass_kg,
-            cg_body_m: s.props.cg_m,
-            inertia_kg_m2: s.props.inertia_cg_kg_m2,
-            inertia_rate_kg_m2_s: s.inertia_rate_kg_m2_s,
-        }
     }
 }

@@ -1,11 +1,12 @@
-//! Propulsion and mass models built from the case's motor section: a thrust
-//! curve (constant or from a file) whose propellant drains in proportion to the
-//! impulse delivered, and the vehicle's mass with that propellant on board.
+//! The motor of a flight: a thrust curve (constant or from a file) whose
+//! propellant drains in proportion to the impulse delivered, or the coupled
+//! hybrid model ([`super::hybrid`]).
 
 use super::hybrid::HybridPropulsion;
-use crate::dynamics::models::{MassModel, MassSample, Propulsion, PropulsionSample};
+use crate::dynamics::models::{Propulsion, PropulsionSample};
+use crate::env::atmosphere::P0_STANDARD_PA;
 use crate::propulsion::curve::ThrustCurve;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 /// A motor flying a thrust curve (a constant thrust is the two-point curve).
 /// Its propellant drains in proportion to the impulse delivered,
@@ -130,17 +131,26 @@ impl Motor {
         }
     }
 
-    /// Propellant on board at ignition, kg.
-    pub fn initial_propellant_mass_kg(&self) -> f64 {
+    /// What the motor reports just before it ignites: its propellant on board
+    /// (a hybrid's filled tank and grain as a [`crate::dynamics::models::PropellantState`]),
+    /// no thrust and no flow.
+    pub fn ignition_sample(&self) -> PropulsionSample {
         match self {
-            Motor::Curve(m) => m.propellant_mass_kg,
+            Motor::Curve(m) => PropulsionSample {
+                propellant_mass_kg: m.propellant_mass_kg,
+                ..Default::default()
+            },
             Motor::Hybrid(h) => {
                 let y = h.initial();
                 let mut d = [0.0; super::hybrid::HYBRID_FLIGHT_STATES];
-                h.evaluate(h.ignition_time_s - 1.0, &y, 101_325.0, &mut d)
-                    .propellant_mass_kg
+                h.evaluate(h.ignition_time_s - 1.0, &y, P0_STANDARD_PA, &mut d)
             }
         }
+    }
+
+    /// Propellant on board at ignition, kg.
+    pub fn initial_propellant_mass_kg(&self) -> f64 {
+        self.ignition_sample().propellant_mass_kg
     }
 
     /// The motor as the dynamics sees it.
@@ -156,42 +166,6 @@ impl Motor {
         match self {
             Motor::Hybrid(h) => Some(h.as_ref()),
             Motor::Curve(_) => None,
-        }
-    }
-}
-
-/// The dry vehicle plus the propellant as a point mass on the axis that drains
-/// as the motor reports it. With the dry CG and the propellant both on the
-/// axis a distance L apart, the composite inertia about the composite CG is
-/// I_dry + mu L^2 on the transverse axes, mu = m_d m_p / (m_d + m_p), and
-/// dI/dt = (d mu / d m_p) L^2 dm_p/dt with d mu / d m_p = m_d^2 / (m_d + m_p)^2.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DryPlusPropellant {
-    pub dry: MassSample,
-    /// Propellant CG relative to the nose tip, body axes, m.
-    pub propellant_cg_body_m: Vector3<f64>,
-}
-
-impl MassModel for DryPlusPropellant {
-    #[inline]
-    fn mass_at(&self, _t_s: f64, _states: &[f64], propulsion: &PropulsionSample) -> MassSample {
-        let md = self.dry.mass_kg;
-        let mp = propulsion.propellant_mass_kg.max(0.0);
-        if mp == 0.0 {
-            return self.dry;
-        }
-        let m = md + mp;
-        let d = self.propellant_cg_body_m - self.dry.cg_body_m;
-        let cg = (md * self.dry.cg_body_m + mp * self.propellant_cg_body_m) / m;
-        let mu = md * mp / m;
-        // Parallel-axis term of the two-body system about its CG: mu (|d|^2 E - d d^T).
-        let shape = Matrix3::identity() * d.norm_squared() - d * d.transpose();
-        let dmu_dmp = md * md / (m * m);
-        MassSample {
-            mass_kg: m,
-            cg_body_m: cg,
-            inertia_kg_m2: self.dry.inertia_kg_m2 + mu * shape,
-            inertia_rate_kg_m2_s: -propulsion.mass_flow_kg_s * dmu_dmp * shape,
         }
     }
 }

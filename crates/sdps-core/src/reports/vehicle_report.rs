@@ -12,12 +12,11 @@ use serde::Serialize;
 use crate::build;
 use crate::case::Case;
 use crate::case::vehicle::ComponentShape;
-use crate::build::component_mass::ComponentMass;
 use crate::build::parts::{vehicle_parts, PartKind, VehicleParts};
 use crate::aero::MachTable;
-use crate::dynamics::models::{MassSample, PropulsionSample};
+use crate::dynamics::models::{AeroInput, MassModel, MassSample, PropulsionSample};
 use crate::error::SdpsResult;
-use crate::vehicle::{Component, InertiaComponents, MassProperties, Shape};
+use crate::vehicle::{Component, InertiaComponents, MassProperties, Shape, VehicleMass};
 
 /// One line of the budget.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -104,7 +103,14 @@ fn item(name: &str, shape: &str, at_ignition: &MassProperties, burnout_mass_kg: 
     }
 }
 
-/// The CP at the lowest Mach number of the table, or the constant one.
+/// Mach number of the stability figures when the aerodynamics has no table of its own.
+const REPORT_MACH: f64 = 0.3;
+
+/// The CP at the lowest Mach number of a table that tabulates it, or the
+/// constant one; otherwise that of the aerodynamics the flight flies (the
+/// components' estimate, a six-component table ...), from its normal force and
+/// pitching moment about the nose tip at 2 deg and Mach 0.3 at sea level
+/// (x_cp = M_y / F_z: the moment of F_z acting at station x_cp).
 fn centre_of_pressure(case: &Case) -> SdpsResult<(Option<f64>, Option<f64>)> {
     let a = &case.aerodynamics;
     if let Some(file) = &a.table {
@@ -114,7 +120,29 @@ fn centre_of_pressure(case: &Case) -> SdpsResult<(Option<f64>, Option<f64>)> {
             return Ok((table.value(crate::aero::Coef::Cp, mach, 0.0, 0.0, 0.0), Some(mach)));
         }
     }
-    Ok((a.cp_station_m, None))
+    if let Some(cp) = a.cp_station_m {
+        return Ok((Some(cp), None));
+    }
+    let model = build::aerodynamics(case)?;
+    let air = crate::env::StandardAtmosphere::standard().at_unchecked(0.0);
+    let alpha = 2f64.to_radians();
+    let speed = REPORT_MACH * air.speed_of_sound_m_s;
+    let sample = model.evaluate(&AeroInput {
+        mach: REPORT_MACH,
+        airflow_body: Vector3::new(alpha.cos(), 0.0, alpha.sin()),
+        airspeed_m_s: speed,
+        dynamic_pressure_pa: 0.5 * air.density_kg_m3 * speed * speed,
+        density_kg_m3: air.density_kg_m3,
+        viscosity_pa_s: air.viscosity_pa_s,
+        altitude_m: 0.0,
+        omega_body_rad_s: Vector3::zeros(),
+        cg_body_m: Vector3::zeros(),
+        thrust_fraction: 0.0,
+    });
+    // A model without a pitching moment (a sphere's drag alone) has no CP.
+    let (fz, my) = (sample.force_body_n.z, sample.moment_body_n_m.y);
+    let cp = sample.cp_station_m.or_else(|| (my != 0.0 && fz != 0.0).then(|| my / fz));
+    Ok((cp.filter(|c| c.is_finite()), cp.map(|_| REPORT_MACH)))
 }
 
 fn rectangle(x0: f64, x1: f64, y0: f64, y1: f64) -> Vec<[f64; 2]> {
@@ -200,8 +228,12 @@ fn fin_polygons(f: &crate::vehicle::TrapezoidalFin, count: u32, roll: f64, x0: f
 }
 
 /// The budget of a component-built vehicle.
-fn from_components(case: &Case, parts: &VehicleParts, report: &mut VehicleReport) -> SdpsResult<()> {
-    let model = ComponentMass::from_parts(parts)?;
+fn from_components(
+    case: &Case,
+    parts: &VehicleParts,
+    model: &VehicleMass,
+    report: &mut VehicleReport,
+) -> SdpsResult<()> {
     let (ign, out) = (model.ignition_state(), model.burnout_state());
     for p in &parts.parts {
         let shape = p.shape.name();
@@ -284,6 +316,34 @@ fn from_components(case: &Case, parts: &VehicleParts, report: &mut VehicleReport
     Ok(())
 }
 
+/// Budget lines of the propellant the components do not hold: a point mass
+/// at its station, or the hybrid motor's tank contents and grain where
+/// `[motor.tank]` and `[motor.grain]` put them.
+fn propellant_items(mass: &VehicleMass, ignition: &PropulsionSample, propellant_kg: f64, report: &mut VehicleReport) {
+    use crate::vehicle::PropellantPart;
+    let at_ignition = ignition.propellant.unwrap_or_else(|| mass.ignition_state());
+    let empty = mass.burnout_state();
+    for part in &mass.parts {
+        match part {
+            PropellantPart::Point { station_m } if propellant_kg > 0.0 => {
+                let p = MassProperties::point(propellant_kg, Vector3::new(-station_m, 0.0, 0.0));
+                report.components.push(item("propellant", "point_mass", &p, 0.0));
+            }
+            PropellantPart::Point { .. } => {}
+            PropellantPart::Tank { .. } => {
+                let (a, b) = (mass.tank_state(&at_ignition), mass.tank_state(&empty));
+                let (a, b) = (a.unwrap_or_default().props, b.unwrap_or_default().props);
+                report.components.push(item("motor.tank", "oxidizer_tank", &a, b.mass_kg));
+            }
+            PropellantPart::Grain { .. } => {
+                let (a, b) = (mass.grain_state(&at_ignition), mass.grain_state(&empty));
+                let (a, b) = (a.unwrap_or_default().props, b.unwrap_or_default().props);
+                report.components.push(item("motor.grain", "fuel_grain", &a, b.mass_kg));
+            }
+        }
+    }
+}
+
 /// The budget, totals and outline of a case's vehicle.
 pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
     let d_ref = case
@@ -292,18 +352,16 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
         .unwrap_or_else(|| (4.0 * build::reference_area_m2(case) / PI).sqrt());
     let (cp, cp_mach) = centre_of_pressure(case)?;
     let mass = build::mass(case)?;
-    let propellant = build::motor(case)?.map_or(0.0, |m| m.initial_propellant_mass_kg());
-    let at = |mp: f64| {
-        mass.mass_at(
-            0.0,
-            &[],
-            &PropulsionSample {
-                propellant_mass_kg: mp,
-                ..Default::default()
-            },
-        )
+    let motor = build::motor(case)?;
+    let propellant = motor.as_ref().map_or(0.0, |m| m.initial_propellant_mass_kg());
+    // At ignition the motor's own propellant state (a hybrid's tank and grain as
+    // it fills them); at burnout nothing is left, every part drains empty.
+    let ignition_sample = match &motor {
+        Some(m) => m.ignition_sample(),
+        None => PropulsionSample::default(),
     };
-    let (ignition, burnout) = (at(propellant), at(0.0));
+    let ignition = mass.mass_at(0.0, &[], &ignition_sample);
+    let burnout = mass.mass_at(0.0, &[], &PropulsionSample::default());
     let length = build::vehicle_length_m(case);
     let mut report = VehicleReport {
         name: case.name.clone(),
@@ -323,22 +381,16 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
     };
     match vehicle_parts(case)? {
         Some(parts) => {
-            from_components(case, &parts, &mut report)?;
-            if !parts.holds_propellant() && propellant > 0.0 {
-                let station = case.motor.propellant_cg_station_m.unwrap_or_default();
-                let p = MassProperties::point(propellant, Vector3::new(-station, 0.0, 0.0));
-                report.components.push(item("propellant", "point_mass", &p, 0.0));
+            from_components(case, &parts, &mass, &mut report)?;
+            if !parts.holds_propellant() {
+                propellant_items(&mass, &ignition_sample, propellant, &mut report);
             }
         }
         None => {
             report.source = "mass";
             let dry = MassProperties::point(burnout.mass_kg, burnout.cg_body_m);
             report.components.push(item("vehicle.mass", "given", &dry, dry.mass_kg));
-            if propellant > 0.0 {
-                let station = case.motor.propellant_cg_station_m.unwrap_or(dry.cg_station_m());
-                let p = MassProperties::point(propellant, Vector3::new(-station, 0.0, 0.0));
-                report.components.push(item("propellant", "point_mass", &p, 0.0));
-            }
+            propellant_items(&mass, &ignition_sample, propellant, &mut report);
             let r = 0.5 * d_ref;
             report.outlines.push(Outline {
                 name: "vehicle (mass properties given)".into(),

@@ -42,6 +42,7 @@
 
 pub mod assembly;
 pub mod mass;
+pub mod mass_model;
 pub mod materials;
 pub mod primitives;
 pub mod propellant;
@@ -52,6 +53,7 @@ pub use mass::{
     parallel_axis_kg_m2, parallel_axis_rate_kg_m2_s, roll_matrix, Fill, InertiaComponents, MassModel, MassProperties,
     MassState, VolumeProperties,
 };
+pub use mass_model::{PropellantPart, VehicleMass};
 pub use materials::{Materials, DEFAULT_MATERIALS};
 pub use primitives::{
     packed_parachute, Axis, Cylinder, FinSet, FlatPlate, Frustum, HemisphericalShell, PointMass, TrapezoidalFin,
