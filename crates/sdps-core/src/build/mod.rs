@@ -25,7 +25,7 @@ use crate::error::{SdpsError, SdpsResult};
 use crate::flight::history::PadFrame;
 use crate::flight::hybrid::HybridPropulsion;
 use crate::flight::motor::{BurnPhase, CurveMotor, Motor};
-use crate::flight::{Flight, FlightSetup, Parachute};
+use crate::flight::{DeployTrigger, Flight, FlightSetup, FreeStart, Parachute, Rail, Start};
 use crate::integrate::IntegratorSettings;
 use crate::propulsion::curve::ThrustCurve;
 use nalgebra::Vector3;
@@ -273,7 +273,11 @@ impl FlightSetup {
                     name: p.name.clone(),
                     cds_m2: cds,
                     cys_m2: p.cy * area_per_cd,
-                    trigger: p.trigger,
+                    trigger: match p.trigger {
+                        Trigger::Apogee => DeployTrigger::Apogee,
+                        Trigger::Altitude => DeployTrigger::Altitude,
+                        Trigger::Time => DeployTrigger::Time,
+                    },
                     delay_s: p.delay_s,
                     altitude_agl_m: p.altitude_m.unwrap_or(0.0),
                     time_s: p.time_s.unwrap_or(0.0),
@@ -290,12 +294,24 @@ impl FlightSetup {
             env,
             parachutes,
             pad,
-            rail: case
-                .launch
-                .rail
-                .as_ref()
-                .map(|r| (r.length_m, r.elevation_deg, r.azimuth_deg)),
-            initial: case.initial.clone(),
+            start: match (&case.launch.rail, &case.initial) {
+                (_, Some(init)) => Start::Free(FreeStart {
+                    altitude_m: init.altitude_m,
+                    velocity_ned_m_s: init.velocity_ned_m_s,
+                    euler_deg: init.euler_deg,
+                    body_rates_deg_s: init.body_rates_deg_s,
+                }),
+                (Some(r), None) => Start::Rail(Rail {
+                    length_m: r.length_m,
+                    elevation_deg: r.elevation_deg,
+                    azimuth_deg: r.azimuth_deg,
+                }),
+                (None, None) => {
+                    return Err(SdpsError::Config(
+                        "launch.rail: missing: give a [launch.rail] or a free-flight [initial] state".into(),
+                    ))
+                }
+            },
             options: DynamicsOptions {
                 suppress_aero_angles_until_s: s.suppress_aero_angles_s,
                 suppress_wind_until_s: s.suppress_wind_s,

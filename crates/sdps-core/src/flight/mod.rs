@@ -5,15 +5,18 @@
 //! [`crate::build`] turns a case into a [`FlightSetup`].
 
 pub mod constraints;
+pub mod events;
 pub mod history;
 pub mod hybrid;
 pub mod motor;
+pub mod recovery;
 mod runner;
 pub mod summary;
 
+pub use events::FlightEvent;
+pub use recovery::{DeployTrigger, Parachute};
 pub use summary::{EndReason, Summary};
 
-use crate::case::{InitialConfig, Trigger};
 use crate::dynamics::eom::{DynamicsOptions, Environment};
 use crate::dynamics::models::{AeroModel, MassModel};
 use crate::integrate::{IntegratorKind, IntegratorSettings};
@@ -21,18 +24,47 @@ use history::{History, PadFrame};
 use motor::Motor;
 use summary::Event;
 
-/// A parachute ready to fly.
+/// How a flight starts.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Parachute {
-    pub name: String,
-    pub cds_m2: f64,
-    pub cys_m2: f64,
-    pub trigger: Trigger,
-    pub delay_s: f64,
-    pub altitude_agl_m: f64,
-    pub time_s: f64,
-    /// False for a parachute that fails to deploy.
-    pub works: bool,
+pub enum Start {
+    /// On the launch rail at the pad, at rest relative to the Earth.
+    Rail(Rail),
+    /// In free flight from a given state (verification cases, air starts).
+    Free(FreeStart),
+}
+
+/// The launch rail.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rail {
+    /// Travel along the rail until the vehicle is free, m.
+    pub length_m: f64,
+    /// Elevation above the horizontal, deg.
+    pub elevation_deg: f64,
+    /// Direction it points, deg clockwise from true north.
+    pub azimuth_deg: f64,
+}
+
+/// A free-flight initial state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeStart {
+    /// Height above the reference surface, m (None: the pad's).
+    pub altitude_m: Option<f64>,
+    /// Velocity relative to the Earth in local north, east, down, m/s.
+    pub velocity_ned_m_s: [f64; 3],
+    /// Attitude as 3-2-1 Euler angles [yaw, pitch, roll] relative to local NED, deg.
+    pub euler_deg: [f64; 3],
+    /// Body rates [p, q, r] relative to the inertial frame, deg/s.
+    pub body_rates_deg_s: [f64; 3],
+}
+
+impl Start {
+    /// Length of the rail, m (0 for a free start).
+    pub fn rail_length_m(&self) -> f64 {
+        match self {
+            Start::Rail(r) => r.length_m,
+            Start::Free(_) => 0.0,
+        }
+    }
 }
 
 /// Everything a flight needs, built once from a case.
@@ -44,8 +76,7 @@ pub struct FlightSetup {
     pub motor: Option<Motor>,
     pub parachutes: Vec<Parachute>,
     pub pad: PadFrame,
-    pub rail: Option<(f64, f64, f64)>,
-    pub initial: Option<InitialConfig>,
+    pub start: Start,
     pub options: DynamicsOptions,
     pub integrator: IntegratorKind,
     pub settings: IntegratorSettings,

@@ -14,7 +14,9 @@ use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
 use super::summary::{Deployment, EndReason, Event, Summary};
 use super::{Flight, FlightSetup};
-use crate::case::Trigger;
+use super::events::FlightEvent;
+use super::recovery::DeployTrigger;
+use super::Start;
 use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
 use crate::dynamics::models::{NoAero, NoThrust, Propulsion};
 use crate::dynamics::state::RIGID_BODY_STATES;
@@ -39,8 +41,8 @@ impl FlightSetup {
         let propulsion = self.propulsion();
         let n = RIGID_BODY_STATES + propulsion.state_count();
         let mut y = vec![0.0; n];
-        let (geo, v_ned, euler, rates) = match (&self.initial, self.rail) {
-            (Some(init), _) => (
+        let (geo, v_ned, euler, rates) = match &self.start {
+            Start::Free(init) => (
                 Geodetic {
                     altitude_m: init.altitude_m.unwrap_or(self.pad.geo.altitude_m),
                     ..self.pad.geo
@@ -49,13 +51,12 @@ impl FlightSetup {
                 Vector3::from(init.euler_deg).map(f64::to_radians),
                 Some(Vector3::from(init.body_rates_deg_s).map(f64::to_radians)),
             ),
-            (None, Some((_, elevation, azimuth))) => (
+            Start::Rail(rail) => (
                 self.pad.geo,
                 Vector3::zeros(),
-                Vector3::new(azimuth.to_radians(), elevation.to_radians(), 0.0),
+                Vector3::new(rail.azimuth_deg.to_radians(), rail.elevation_deg.to_radians(), 0.0),
                 None,
             ),
-            (None, None) => unreachable!("validated: a rail or an initial state"),
         };
         let (r_i, v_i) = self.env.earth.inertial_from_local(0.0, &geo, &v_ned);
         let ned_from_body = dcm_from_euler_321(euler.x, euler.y, euler.z);
@@ -119,14 +120,14 @@ struct Runner<'a> {
 
 impl<'a> Runner<'a> {
     fn new(setup: &'a FlightSetup, record: bool) -> Self {
-        let (rail_start_ecef, rail_dir_ecef) = match setup.rail {
-            Some((_, el, az)) => {
-                let (el, az) = (el.to_radians(), az.to_radians());
+        let (rail_start_ecef, rail_dir_ecef) = match &setup.start {
+            Start::Rail(rail) => {
+                let (el, az) = (rail.elevation_deg.to_radians(), rail.azimuth_deg.to_radians());
                 let dir_ned = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), -el.sin());
                 let start = setup.pad.ecef_m;
                 (start, setup.pad.ned_from_ecef.transpose() * dir_ned)
             }
-            None => (Vector3::zeros(), Vector3::zeros()),
+            Start::Free(_) => (Vector3::zeros(), Vector3::zeros()),
         };
         Runner {
             setup,
@@ -138,7 +139,11 @@ impl<'a> Runner<'a> {
                 name: setup.name.clone(),
                 ..Summary::default()
             },
-            mode: if setup.rail.is_some() { Mode::Rail } else { Mode::Free },
+            mode: if matches!(setup.start, Start::Rail(_)) {
+                Mode::Rail
+            } else {
+                Mode::Free
+            },
             deployed: vec![false; setup.parachutes.len()],
             scheduled_deploy: vec![None; setup.parachutes.len()],
             cds_m2: 0.0,
@@ -292,7 +297,7 @@ impl<'a> Runner<'a> {
             }
             if let Some(at) = self.scheduled_deploy[i] {
                 consider(at);
-            } else if p.trigger == Trigger::Time {
+            } else if p.trigger == DeployTrigger::Time {
                 consider(p.time_s + p.delay_s);
             }
         }
@@ -335,7 +340,7 @@ impl<'a> Runner<'a> {
     fn event_values(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         let e = self.evaluation_at(t, y);
         let travel = if self.mode == Mode::Rail {
-            self.rail_system().travel(t, y).0 - self.setup.rail.map(|r| r.0).unwrap_or(0.0)
+            self.rail_system().travel(t, y).0 - self.setup.start.rail_length_m()
         } else {
             0.0
         };
@@ -430,18 +435,18 @@ impl<'a> Runner<'a> {
             let (travel0, up0, agl0) = prev_events;
             prev_events = (travel1, up1, agl1);
             let falls = |a: f64, b: f64| a > 0.0 && b <= 0.0;
-            let mut hit: Option<(f64, &'static str)> = None;
-            let mut consider = |h: Option<f64>, name: &'static str| {
+            let mut hit: Option<(f64, FlightEvent)> = None;
+            let mut consider = |h: Option<f64>, event: FlightEvent| {
                 if let Some(th) = h {
                     if hit.is_none_or(|(t0, _)| th < t0) {
-                        hit = Some((th, name));
+                        hit = Some((th, event));
                     }
                 }
             };
             match self.mode {
                 Mode::Rail => {
                     if travel0 < 0.0 && travel1 >= 0.0 {
-                        let length = setup.rail.map(|r| r.0).unwrap_or(0.0);
+                        let length = setup.start.rail_length_m();
                         let rail = self.rail_system();
                         let h = integ.locate_event(
                             |tt, yy| rail.travel(tt, yy).0 - length,
@@ -449,7 +454,7 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(h.map(|h| h.t), "rail_exit");
+                        consider(h.map(|h| h.t), FlightEvent::RailExit);
                     }
                 }
                 Mode::Free | Mode::Descent => {
@@ -460,13 +465,13 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(h.map(|h| h.t), "apogee");
+                        consider(h.map(|h| h.t), FlightEvent::Apogee);
                     }
                     if self.apogee_done {
                         for (i, p) in setup.parachutes.iter().enumerate() {
                             if !self.deployed[i]
                                 && p.works
-                                && p.trigger == Trigger::Altitude
+                                && p.trigger == DeployTrigger::Altitude
                                 && self.scheduled_deploy[i].is_none()
                                 && falls(agl0 - p.altitude_agl_m, agl1 - p.altitude_agl_m)
                             {
@@ -476,7 +481,7 @@ impl<'a> Runner<'a> {
                                     EVENT_TOL_S,
                                     &mut scratch,
                                 );
-                                consider(h.map(|h| h.t), "deploy_altitude");
+                                consider(h.map(|h| h.t), FlightEvent::DeployAltitude);
                             }
                         }
                     }
@@ -487,7 +492,7 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(h.map(|h| h.t), "impact");
+                        consider(h.map(|h| h.t), FlightEvent::Impact);
                     }
                 }
             }
@@ -502,7 +507,7 @@ impl<'a> Runner<'a> {
                         integ.dense(t_prev, &mut scratch);
                         let pa = self.ambient_pressure(t_prev, &scratch);
                         if h.burn_margin(&scratch[motor_states.clone()], pa) <= 0.0 {
-                            consider(Some(t_prev), "burnout");
+                            consider(Some(t_prev), FlightEvent::Burnout);
                         }
                     }
                     if !self.burnout_done {
@@ -512,7 +517,7 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(e.map(|e| e.t), "burnout");
+                        consider(e.map(|e| e.t), FlightEvent::Burnout);
                     }
                     if !self.runout_done {
                         let e = integ.locate_event(
@@ -521,19 +526,19 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(e.map(|e| e.t), "liquid_runout");
+                        consider(e.map(|e| e.t), FlightEvent::LiquidRunout);
                     }
                 }
             }
 
             let t_end = hit.map(|h| h.0).unwrap_or(t);
             self.record_outputs(&integ, t_prev, t_end, &mut scratch);
-            if let Some((th, name)) = hit {
+            if let Some((th, event)) = hit {
                 integ.dense(th, &mut scratch);
                 t = th;
                 y.copy_from_slice(&scratch);
                 self.track_maxima(t, &y);
-                if let Some(reason) = self.handle_state_event(name, t, &y) {
+                if let Some(reason) = self.handle_state_event(event, t, &y) {
                     break reason;
                 }
                 integ.reset();
@@ -552,16 +557,16 @@ impl<'a> Runner<'a> {
     }
 
     /// Handles a located state event; returns the end reason when the flight ends.
-    fn handle_state_event(&mut self, name: &str, t: f64, y: &[f64]) -> Option<EndReason> {
-        match name {
-            "rail_exit" => {
+    fn handle_state_event(&mut self, event: FlightEvent, t: f64, y: &[f64]) -> Option<EndReason> {
+        match event {
+            FlightEvent::RailExit => {
                 let (_, speed) = self.rail_system().travel(t, y);
                 self.summary.rail_exit_time_s = Some(t);
                 self.summary.rail_exit_speed_m_s = Some(speed);
                 self.mode = Mode::Free;
-                self.event("rail_exit", t, y);
+                self.event(FlightEvent::RailExit.name(), t, y);
             }
-            "apogee" => {
+            FlightEvent::Apogee => {
                 self.apogee_done = true;
                 let e = self.evaluate(t, y, None);
                 self.summary.apogee_time_s = Some(t);
@@ -569,20 +574,20 @@ impl<'a> Runner<'a> {
                 self.summary.apogee_agl_m = Some(e.local.altitude_m - self.setup.pad.geo.altitude_m);
                 self.summary.apogee_latitude_deg = Some(e.local.geo().latitude_deg);
                 self.summary.apogee_longitude_deg = Some(e.local.geo().longitude_deg);
-                self.event("apogee", t, y);
+                self.event(FlightEvent::Apogee.name(), t, y);
                 for (i, p) in self.setup.parachutes.iter().enumerate() {
-                    if p.trigger == Trigger::Apogee && p.works {
+                    if p.trigger == DeployTrigger::Apogee && p.works {
                         self.scheduled_deploy[i] = Some(t + p.delay_s);
                     }
                 }
                 self.deploy_due(t, y);
             }
-            "deploy_altitude" => {
+            FlightEvent::DeployAltitude => {
                 let agl = self.agl(t, y);
                 for (i, p) in self.setup.parachutes.iter().enumerate() {
                     if !self.deployed[i]
                         && p.works
-                        && p.trigger == Trigger::Altitude
+                        && p.trigger == DeployTrigger::Altitude
                         && self.scheduled_deploy[i].is_none()
                         && agl <= p.altitude_agl_m + 1e-6
                     {
@@ -591,17 +596,16 @@ impl<'a> Runner<'a> {
                 }
                 self.deploy_due(t, y);
             }
-            "impact" => {
-                self.event("impact", t, y);
+            FlightEvent::Impact => {
+                self.event(FlightEvent::Impact.name(), t, y);
                 return Some(EndReason::Impact);
             }
-            "burnout" => self.record_burnout(t, y),
-            "liquid_runout" => {
+            FlightEvent::Burnout => self.record_burnout(t, y),
+            FlightEvent::LiquidRunout => {
                 self.runout_done = true;
                 self.summary.liquid_runout_time_s = Some(t);
-                self.event("liquid_runout", t, y);
+                self.event(FlightEvent::LiquidRunout.name(), t, y);
             }
-            _ => {}
         }
         None
     }
@@ -635,7 +639,7 @@ impl<'a> Runner<'a> {
         self.summary.burnout_speed_m_s = Some(e.local.v_rel_ned_m_s.norm());
         self.summary.burnout_altitude_agl_m = Some(e.local.altitude_m - self.setup.pad.geo.altitude_m);
         self.summary.burnout_mach = Some(e.mach);
-        self.event("burnout", t, y);
+        self.event(FlightEvent::Burnout.name(), t, y);
     }
 
     /// Deploys every parachute whose time has come; returns true if any did.
@@ -648,7 +652,7 @@ impl<'a> Runner<'a> {
             }
             let due = match (p.trigger, self.scheduled_deploy[i]) {
                 (_, Some(at)) => t >= at - 1e-9,
-                (Trigger::Time, None) => t >= p.time_s + p.delay_s - 1e-9,
+                (DeployTrigger::Time, None) => t >= p.time_s + p.delay_s - 1e-9,
                 _ => false,
             };
             if due {

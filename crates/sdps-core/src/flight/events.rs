@@ -1,0 +1,35 @@
+//! The events of a flight that the runner locates on the state (rail exit,
+//! apogee, an altitude deployment, ground impact, a hybrid's burnout and liquid
+//! runout). Time events (ignition, a curve's burnout, timed deployments) are
+//! stepped to exactly instead; see [`super::runner`].
+
+/// A state event located on the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlightEvent {
+    /// The aft end of the vehicle leaves the rail.
+    RailExit,
+    /// The vertical speed relative to the Earth falls through zero.
+    Apogee,
+    /// The vehicle descends through a parachute's deployment altitude.
+    DeployAltitude,
+    /// The vehicle reaches the ground (the launch elevation).
+    Impact,
+    /// A hybrid motor's burn margin falls through zero.
+    Burnout,
+    /// A hybrid motor's tank runs out of liquid.
+    LiquidRunout,
+}
+
+impl FlightEvent {
+    /// The name recorded in the flight's events and history.
+    pub fn name(self) -> &'static str {
+        match self {
+            FlightEvent::RailExit => "rail_exit",
+            FlightEvent::Apogee => "apogee",
+            FlightEvent::DeployAltitude => "deploy_altitude",
+            FlightEvent::Impact => "impact",
+            FlightEvent::Burnout => "burnout",
+            FlightEvent::LiquidRunout => "liquid_runout",
+        }
+    }
+}
