@@ -53,6 +53,11 @@ fn element_error(arg: &str, index: usize, n: usize, e: SdpsError) -> PyErr {
     InputError::new_err(msg)
 }
 
+/// A 1-D array of floats returned to Python.
+type Array1<'py> = Bound<'py, PyArray1<f64>>;
+/// A 2-D array of floats (rows x columns) returned to Python.
+type Array2<'py> = Bound<'py, PyArray2<f64>>;
+
 /// US Standard Atmosphere 1976 at geometric altitudes (m MSL); returns a dict of arrays.
 #[pyfunction]
 #[pyo3(signature = (altitude_m, temperature_offset_k=0.0, sea_level_pressure_pa=None))]
@@ -113,7 +118,7 @@ fn gravity<'py>(
     altitude_m: PyReadonlyArray1<'py, f64>,
     model: &str,
     longitude_deg: Option<PyReadonlyArray1<'py, f64>>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<(Array1<'py>, Array2<'py>)> {
     let model = GravityModel::from_name(model).ok_or_else(|| {
         InputError::new_err(format!(
             "model = '{model}': expected one of 'normal', 'j2', 'spherical', 'constant'"
@@ -182,17 +187,12 @@ fn geodetic_to_ecef<'py>(
 
 /// ECEF (m) to WGS 84 geodetic: (latitude_deg, longitude_deg, altitude_m) arrays.
 #[pyfunction]
-#[allow(clippy::type_complexity)]
 fn ecef_to_geodetic<'py>(
     py: Python<'py>,
     x_m: PyReadonlyArray1<'py, f64>,
     y_m: PyReadonlyArray1<'py, f64>,
     z_m: PyReadonlyArray1<'py, f64>,
-) -> PyResult<(
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-)> {
+) -> PyResult<(Array1<'py>, Array1<'py>, Array1<'py>)> {
     let (x, y, z) = (x_m.as_slice()?, y_m.as_slice()?, z_m.as_slice()?);
     if x.len() != y.len() || x.len() != z.len() {
         return Err(InputError::new_err("x_m, y_m and z_m must have the same length"));
@@ -377,27 +377,31 @@ fn vehicle_report(case: &PyCase) -> PyResult<String> {
     Ok(serde_json::to_string(&report).expect("a report serialises"))
 }
 
+/// One column of the per-Mach estimate: its name and how to read it off a point.
+type PointColumn = (&'static str, fn(&MachPoint) -> f64);
+
+/// The columns of the per-Mach estimate, in order.
+const POINT_COLUMNS: [PointColumn; 13] = [
+    ("mach", |p| p.mach),
+    ("cd_power_off", |p| p.drag.power_off()),
+    ("cd_power_on", |p| p.drag.power_on()),
+    ("cd_friction", |p| p.drag.friction),
+    ("cd_nose_pressure", |p| p.drag.nose_pressure),
+    ("cd_transition_pressure", |p| p.drag.transition_pressure),
+    ("cd_fin_pressure", |p| p.drag.fin_pressure),
+    ("cd_base_power_off", |p| p.drag.base_power_off),
+    ("cn_alpha_per_rad", |p| p.cn_alpha_per_rad),
+    ("cn_alpha_fins_per_rad", |p| p.cn_alpha_fins_per_rad),
+    ("cp_station_m", |p| p.cp_station_m),
+    ("clp", |p| p.clp),
+    ("cmq", |p| p.cmq),
+];
+
 /// Per-Mach estimate as a dict of arrays.
 fn points_dict<'py>(py: Python<'py>, points: &[MachPoint]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let col = |f: &dyn Fn(&MachPoint) -> f64| points.iter().map(f).collect::<Vec<f64>>();
-    let columns: [(&str, &dyn Fn(&MachPoint) -> f64); 13] = [
-        ("mach", &|p| p.mach),
-        ("cd_power_off", &|p| p.drag.power_off()),
-        ("cd_power_on", &|p| p.drag.power_on()),
-        ("cd_friction", &|p| p.drag.friction),
-        ("cd_nose_pressure", &|p| p.drag.nose_pressure),
-        ("cd_transition_pressure", &|p| p.drag.transition_pressure),
-        ("cd_fin_pressure", &|p| p.drag.fin_pressure),
-        ("cd_base_power_off", &|p| p.drag.base_power_off),
-        ("cn_alpha_per_rad", &|p| p.cn_alpha_per_rad),
-        ("cn_alpha_fins_per_rad", &|p| p.cn_alpha_fins_per_rad),
-        ("cp_station_m", &|p| p.cp_station_m),
-        ("clp", &|p| p.clp),
-        ("cmq", &|p| p.cmq),
-    ];
-    for (name, f) in columns {
-        d.set_item(name, col(f).into_pyarray(py))?;
+    for (name, f) in POINT_COLUMNS {
+        d.set_item(name, points.iter().map(f).collect::<Vec<f64>>().into_pyarray(py))?;
     }
     Ok(d)
 }
