@@ -3,9 +3,11 @@
 The physics runs in a Rust core (``sdps._core``); this package is the Python
 face: the environment models (:mod:`sdps.env`), the command-line tool
 (:mod:`sdps.cli`) and, as they land, flights, Monte Carlo runs and plots.
+Every error it raises on purpose is an :class:`SdpsError` (see :mod:`sdps.errors`).
 """
 
-from sdps._core import FileFormatError, InputError, SimulationError, __version__
+from sdps._core import __version__
+from sdps.errors import FileFormatError, InputError, SdpsError, SimulationError
 from sdps import aero, env, vehicle
 from sdps.flight import Case, Flight, case_schema, load_case, simulate
 from sdps.montecarlo import MonteCarloResult, monte_carlo, sweep
@@ -26,6 +28,7 @@ __all__ = [
     "static_fire",
     "StaticFire",
     "case_schema",
+    "SdpsError",
     "InputError",
     "FileFormatError",
     "SimulationError",

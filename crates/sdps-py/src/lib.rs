@@ -1,14 +1,15 @@
 //! PyO3 glue: thin wrappers around sdps-core for the Python package `sdps`.
-//! No physics lives here; errors of the core become Python exceptions:
-//! invalid input -> `sdps.InputError` (a `ValueError`), unreadable or malformed
-//! files -> `sdps.FileFormatError` (a `ValueError`), a simulation that could not
-//! finish -> `sdps.SimulationError` (a `RuntimeError`).
+//! No physics lives here; errors of the core become the exceptions of
+//! `sdps.errors` (all `sdps.SdpsError`): invalid input -> `sdps.InputError`
+//! (a `ValueError`), unreadable or malformed files -> `sdps.FileFormatError`
+//! (a `ValueError`), a simulation that could not finish -> `sdps.SimulationError`
+//! (a `RuntimeError`). Each carries `key`, `value`, `expected`, `path` and `line`
+//! where the core knows them.
 
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
-use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use pyo3::PyTypeInfo;
 use sdps_core::aero::{mach_points, AeroGeometry, MachPoint, Reference};
 use sdps_core::env::earth::{ecef_to_ned, EarthShape, Geodetic};
 use sdps_core::env::{Gravity, GravityModel, LaunchDayOffsets, StandardAtmosphere};
@@ -19,38 +20,100 @@ use sdps_core::sim::history::{self, Phase};
 use sdps_core::sim::{Case, EndReason, FlightSetup};
 use sdps_core::SdpsError;
 
-create_exception!(
-    _core,
-    InputError,
-    PyValueError,
-    "A value, key or file given to sdps is invalid."
-);
-create_exception!(
-    _core,
-    FileFormatError,
-    PyValueError,
-    "A data file cannot be read or is malformed."
-);
-create_exception!(_core, SimulationError, PyRuntimeError, "A simulation could not finish.");
+/// The exception classes, defined in Python (`python/sdps/errors.py`).
+mod errors {
+    pyo3::import_exception!(sdps.errors, SdpsError);
+    pyo3::import_exception!(sdps.errors, InputError);
+    pyo3::import_exception!(sdps.errors, FileFormatError);
+    pyo3::import_exception!(sdps.errors, SimulationError);
+}
+use errors::{FileFormatError, InputError, SimulationError};
+
+/// What an exception of `sdps.errors` carries besides its message.
+#[derive(Default)]
+struct Details {
+    key: Option<String>,
+    value: Option<String>,
+    expected: Option<String>,
+    path: Option<String>,
+    line: Option<usize>,
+}
+
+impl Details {
+    /// Everything the core error knows.
+    fn of(e: &SdpsError) -> Self {
+        let mut details = Details {
+            key: e.key(),
+            line: e.line(),
+            ..Details::default()
+        };
+        match e {
+            SdpsError::InvalidValue { value, expected, .. } => {
+                details.value = Some(value.clone());
+                details.expected = Some(expected.clone());
+            }
+            SdpsError::File { path, .. } => details.path = Some(path.display().to_string()),
+            SdpsError::Config(_) | SdpsError::Simulation(_) => {}
+        }
+        details
+    }
+
+    /// An invalid argument: its name, its value and what was expected.
+    fn invalid(key: &str, value: impl ToString, expected: &str) -> Self {
+        Details {
+            key: Some(key.to_string()),
+            value: Some(value.to_string()),
+            expected: Some(expected.to_string()),
+            ..Details::default()
+        }
+    }
+}
+
+/// An exception of class `T` (one of `sdps.errors`) with `message` and `details`.
+fn new_err<T: PyTypeInfo>(message: String, details: Details) -> PyErr {
+    Python::with_gil(|py| {
+        let make = || -> PyResult<PyErr> {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("key", details.key)?;
+            kwargs.set_item("value", details.value)?;
+            kwargs.set_item("expected", details.expected)?;
+            kwargs.set_item("path", details.path)?;
+            kwargs.set_item("line", details.line)?;
+            let exc = T::type_object(py).call((message,), Some(&kwargs))?;
+            Ok(PyErr::from_value(exc))
+        };
+        make().unwrap_or_else(|e| e)
+    })
+}
+
+/// The Python exception for a core error, with `details`.
+fn raise(e: SdpsError, details: Details) -> PyErr {
+    let message = e.to_string();
+    match e {
+        SdpsError::InvalidValue { .. } | SdpsError::Config(_) => new_err::<InputError>(message, details),
+        SdpsError::File { .. } => new_err::<FileFormatError>(message, details),
+        SdpsError::Simulation(_) => new_err::<SimulationError>(message, details),
+    }
+}
 
 /// Maps a core error to the matching Python exception.
 pub fn to_py_err(e: SdpsError) -> PyErr {
-    match e {
-        SdpsError::InvalidValue { .. } | SdpsError::Config(_) => InputError::new_err(e.to_string()),
-        SdpsError::File { .. } => FileFormatError::new_err(e.to_string()),
-        SdpsError::Simulation(_) => SimulationError::new_err(e.to_string()),
-    }
+    let details = Details::of(&e);
+    raise(e, details)
 }
 
 fn element_error(arg: &str, index: usize, n: usize, e: SdpsError) -> PyErr {
     // Name the argument (and the element, for arrays) the user passed.
-    let msg = e.to_string();
-    let msg = if n > 1 {
-        msg.replacen(arg, &format!("{arg}[{index}]"), 1)
-    } else {
-        msg
+    let mut details = Details::of(&e);
+    let element = |text: &str| {
+        if n > 1 {
+            text.replacen(arg, &format!("{arg}[{index}]"), 1)
+        } else {
+            text.to_string()
+        }
     };
-    InputError::new_err(msg)
+    details.key = details.key.as_deref().map(element);
+    new_err::<InputError>(element(&e.to_string()), details)
 }
 
 /// A 1-D array of floats returned to Python.
@@ -120,9 +183,11 @@ fn gravity<'py>(
     longitude_deg: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<(Array1<'py>, Array2<'py>)> {
     let model = GravityModel::from_name(model).ok_or_else(|| {
-        InputError::new_err(format!(
-            "model = '{model}': expected one of 'normal', 'j2', 'spherical', 'constant'"
-        ))
+        let expected = "one of 'normal', 'j2', 'spherical', 'constant'";
+        new_err::<InputError>(
+            format!("model = '{model}': expected {expected}"),
+            Details::invalid("model", model, expected),
+        )
     })?;
     let grav = Gravity::wgs84(model);
     let lat = latitude_deg.as_slice()?;
@@ -207,9 +272,11 @@ fn ecef_to_geodetic<'py>(
                 } else {
                     name.to_string()
                 };
-                return Err(InputError::new_err(format!(
-                    "{field} = {v}: expected a finite ECEF coordinate in m"
-                )));
+                let expected = "a finite ECEF coordinate in m";
+                return Err(new_err::<InputError>(
+                    format!("{field} = {v}: expected {expected}"),
+                    Details::invalid(&field, v, expected),
+                ));
             }
         }
         let g = EarthShape::Wgs84.to_geodetic(&nalgebra::Vector3::new(x[i], y[i], z[i]));
@@ -253,7 +320,12 @@ impl PyCase {
 /// Reads and checks a case file (TOML, or JSON by extension).
 #[pyfunction]
 fn load_case_file(path: &str) -> PyResult<PyCase> {
-    let inner = Case::from_path(std::path::Path::new(path)).map_err(to_py_err)?;
+    let inner = Case::from_path(std::path::Path::new(path)).map_err(|e| {
+        // A mistake in the case names the case file.
+        let mut details = Details::of(&e);
+        details.path.get_or_insert_with(|| path.to_string());
+        raise(e, details)
+    })?;
     Ok(PyCase { inner })
 }
 
@@ -509,6 +581,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(estimate_aero_geometry, m)?)?;
     m.add_function(wrap_pyfunction!(static_fire, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("SdpsError", m.py().get_type::<errors::SdpsError>())?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("FileFormatError", m.py().get_type::<FileFormatError>())?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
