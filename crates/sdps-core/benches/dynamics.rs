@@ -12,9 +12,9 @@ use sdps_core::dynamics::state::RigidBodyState;
 use sdps_core::dynamics::EarthFrame;
 use sdps_core::env::earth::Geodetic;
 use sdps_core::env::{Atmosphere, Gravity, GravityModel, Wind};
+use sdps_core::flight::motor::{BurnPhase, CurveMotor};
 use sdps_core::integrate::{Integrator, IntegratorKind, IntegratorSettings, OdeSystem};
 use sdps_core::propulsion::curve::ThrustCurve;
-use sdps_core::flight::motor::{BurnPhase, CurveMotor};
 use sdps_core::vehicle::{MassProperties, PropellantPart, VehicleMass};
 use std::path::Path;
 

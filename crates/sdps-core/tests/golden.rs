@@ -125,7 +125,10 @@ fn compare(path: &str, got: &Value, want: &Value, floor: f64, diffs: &mut Vec<St
             let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
             let tol = REL_TOL * a.abs().max(b.abs()) + floor;
             if (a - b).abs() > tol {
-                diffs.push(format!("{path}: got {a:e}, golden {b:e} (diff {:e}, tol {tol:e})", a - b));
+                diffs.push(format!(
+                    "{path}: got {a:e}, golden {b:e} (diff {:e}, tol {tol:e})",
+                    a - b
+                ));
             }
         }
         (Value::Array(a), Value::Array(b)) => {

@@ -71,7 +71,10 @@ fn hybrid_parts(case: &Case) -> SdpsResult<(Vec<PropellantPart>, f64, f64)> {
     } else {
         0.0
     };
-    let fuel = motor.config.grain.fuel_mass_kg(motor.config.grain.initial_port_radius_m);
+    let fuel = motor
+        .config
+        .grain
+        .fuel_mass_kg(motor.config.grain.initial_port_radius_m);
     Ok((
         vec![
             PropellantPart::Tank {

@@ -253,12 +253,7 @@ impl FlightSetup {
             .vehicle
             .reference_diameter_m
             .unwrap_or_else(|| (4.0 * reference_area_m2(case) / std::f64::consts::PI).sqrt());
-        let pad = PadFrame::new(
-            pad(case),
-            shape,
-            matches!(env.earth, EarthFrame::Flat { .. }),
-            diameter,
-        );
+        let pad = PadFrame::new(pad(case), shape, matches!(env.earth, EarthFrame::Flat { .. }), diameter);
         let parachutes = case
             .recovery
             .parachutes

@@ -8,8 +8,8 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 
-use crate::case::{Case, MotorKind};
 use crate::case::vehicle::{ComponentConfig, ComponentShape, PlateNormal};
+use crate::case::{Case, MotorKind};
 use crate::env::{LaunchDayOffsets, StandardAtmosphere};
 use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::n2o;

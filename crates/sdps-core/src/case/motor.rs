@@ -125,4 +125,3 @@ fn default_half_angle() -> f64 {
 
 /// Default delivered / ideal c*.
 pub const DEFAULT_C_STAR_EFFICIENCY: f64 = 0.95;
-

@@ -95,4 +95,3 @@ pub struct Flight {
     /// The state vector at the end (see [`crate::dynamics::state`] for its layout).
     pub final_state: Vec<f64>,
 }
-

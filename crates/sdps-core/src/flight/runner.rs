@@ -9,14 +9,14 @@
 //! after every event, so no step straddles a discontinuity.
 
 use super::constraints::{DescentSystem, RailSystem};
+use super::events::FlightEvent;
 use super::history::{self, History, Phase, WIDTH};
 use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
-use super::summary::{Deployment, EndReason, Event, Summary};
-use super::{Flight, FlightSetup};
-use super::events::FlightEvent;
 use super::recovery::DeployTrigger;
+use super::summary::{Deployment, EndReason, Event, Summary};
 use super::Start;
+use super::{Flight, FlightSetup};
 use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
 use crate::dynamics::models::{NoAero, NoThrust, Propulsion};
 use crate::dynamics::state::RIGID_BODY_STATES;

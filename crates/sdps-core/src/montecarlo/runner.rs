@@ -10,10 +10,10 @@
 use super::config::{FailureKind, MonteCarloConfig, Resolved};
 use super::keypath::KeyPath;
 use super::sample::{draw, sample_rng, uniform01};
-use crate::error::{SdpsError, SdpsResult};
-use crate::case::MotorKind;
-use crate::flight::motor::Motor;
 use crate::case::Case;
+use crate::case::MotorKind;
+use crate::error::{SdpsError, SdpsResult};
+use crate::flight::motor::Motor;
 use crate::flight::{EndReason, FlightSetup, Summary};
 use rayon::prelude::*;
 use serde_json::Value;

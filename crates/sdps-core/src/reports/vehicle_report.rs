@@ -9,11 +9,11 @@ use std::f64::consts::PI;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::build;
-use crate::case::Case;
-use crate::case::vehicle::ComponentShape;
-use crate::build::parts::{vehicle_parts, PartKind, VehicleParts};
 use crate::aero::MachTable;
+use crate::build;
+use crate::build::parts::{vehicle_parts, PartKind, VehicleParts};
+use crate::case::vehicle::ComponentShape;
+use crate::case::Case;
 use crate::dynamics::models::{AeroInput, MassModel, MassSample, PropulsionSample};
 use crate::error::SdpsResult;
 use crate::vehicle::{Component, InertiaComponents, MassProperties, Shape, VehicleMass};
@@ -141,7 +141,9 @@ fn centre_of_pressure(case: &Case) -> SdpsResult<(Option<f64>, Option<f64>)> {
     });
     // A model without a pitching moment (a sphere's drag alone) has no CP.
     let (fz, my) = (sample.force_body_n.z, sample.moment_body_n_m.y);
-    let cp = sample.cp_station_m.or_else(|| (my != 0.0 && fz != 0.0).then(|| my / fz));
+    let cp = sample
+        .cp_station_m
+        .or_else(|| (my != 0.0 && fz != 0.0).then(|| my / fz));
     Ok((cp.filter(|c| c.is_finite()), cp.map(|_| REPORT_MACH)))
 }
 
@@ -333,7 +335,9 @@ fn propellant_items(mass: &VehicleMass, ignition: &PropulsionSample, propellant_
             PropellantPart::Tank { .. } => {
                 let (a, b) = (mass.tank_state(&at_ignition), mass.tank_state(&empty));
                 let (a, b) = (a.unwrap_or_default().props, b.unwrap_or_default().props);
-                report.components.push(item("motor.tank", "oxidizer_tank", &a, b.mass_kg));
+                report
+                    .components
+                    .push(item("motor.tank", "oxidizer_tank", &a, b.mass_kg));
             }
             PropellantPart::Grain { .. } => {
                 let (a, b) = (mass.grain_state(&at_ignition), mass.grain_state(&empty));

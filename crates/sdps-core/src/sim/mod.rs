@@ -3,10 +3,10 @@
 //! [`crate::flight`] and [`crate::reports`].
 
 pub use crate::build;
-pub use crate::case::Case;
 pub use crate::build::simulate;
-pub use crate::flight::{history, summary, Flight, FlightSetup};
+pub use crate::case::Case;
 pub use crate::flight::summary::{EndReason, Summary};
+pub use crate::flight::{history, summary, Flight, FlightSetup};
 pub use crate::reports::{static_fire, vehicle_report};
 
 /// The case file's sections (now [`crate::case`]).

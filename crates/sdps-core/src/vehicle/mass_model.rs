@@ -58,7 +58,10 @@ pub enum PropellantPart {
     /// The fuel grain: `port_count` segments lumped on the axis through its
     /// density (a grain of N segments is N ρ π (R² − r²) L), with the port
     /// radius it has at ignition.
-    Grain { grain: FuelGrain, initial_port_radius_m: f64 },
+    Grain {
+        grain: FuelGrain,
+        initial_port_radius_m: f64,
+    },
     /// The oxidizer tank, with the densities its contents have at ignition
     /// (used when the motor reports no state of its own).
     Tank {
