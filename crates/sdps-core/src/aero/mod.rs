@@ -11,5 +11,5 @@ pub mod table;
 
 pub use estimate::{estimate_table, mach_points, DragBreakdown, Estimate, EstimateGrid, MachPoint, Reference};
 pub use geometry::{AeroGeometry, BodySection, FinProfile, FinSetGeometry, NoseGeometry, NoseShape};
-pub use model::{CoefficientScale, TableAero};
+pub use model::{CoefficientScale, DragOverride, TableAero};
 pub use table::{AeroTable, Coef, ForceSet, MachTable};

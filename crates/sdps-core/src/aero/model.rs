@@ -215,3 +215,49 @@ impl AeroModel for TableAero {
         }
     }
 }
+
+impl TableAero {
+    /// True when the table brings a normal force of its own (`cn`,
+    /// `cn_alpha_per_rad`, a `cl` with `cd`, or a six-component set), not
+    /// only drag.
+    pub fn table_has_normal_force(&self) -> bool {
+        let t = &self.table;
+        t.force_set != ForceSet::AxialNormal || t.has(Coef::Cn) || t.has(Coef::CnAlpha)
+    }
+
+    /// True when the table tabulates any of the damping derivatives.
+    pub fn table_has_damping(&self) -> bool {
+        let t = &self.table;
+        t.has(Coef::Clp) || t.has(Coef::Cmq) || t.has(Coef::Cnr)
+    }
+}
+
+/// A measured or computed drag curve flown together with the normal force,
+/// centre of pressure and damping of another model (the estimate from the
+/// vehicle's components): the axial force of `drag`, everything across the
+/// axis from `rest`. The axial force acts along the body axis, so it adds no
+/// moment; the moments are `rest`'s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DragOverride {
+    /// A table that brings the drag (axial force) only.
+    pub drag: TableAero,
+    /// The model of the normal force, its centre of pressure and the damping.
+    pub rest: TableAero,
+}
+
+impl AeroModel for DragOverride {
+    #[inline]
+    fn evaluate(&self, input: &AeroInput) -> AeroSample {
+        let d = self.drag.evaluate(input);
+        let r = self.rest.evaluate(input);
+        AeroSample {
+            force_body_n: Vector3::new(d.force_body_n.x, r.force_body_n.y, r.force_body_n.z),
+            moment_body_n_m: r.moment_body_n_m,
+            cd: d.cd,
+            cl: r.cl,
+            cy: r.cy,
+            cp_station_m: r.cp_station_m,
+            out_of_table: d.out_of_table || r.out_of_table,
+        }
+    }
+}

@@ -10,7 +10,7 @@ mod mass;
 pub mod motor;
 pub mod parts;
 
-pub use aero::{aerodynamics, dry_cg_station_m, estimated_aerodynamics};
+pub use aero::{aerodynamics, dry_cg_station_m, estimated_aerodynamics, flown_aerodynamics, FlownAero};
 #[allow(deprecated)]
 pub use mass::{hybrid_mass, mass};
 // Derived quantities, re-exported where the builders used to define them.
@@ -81,6 +81,51 @@ impl Case {
         vehicle_parts(self)?;
         self.validate_simulation()
     }
+}
+
+/// The defaults a case's motor assumes, one line each, for the summary.
+fn motor_assumptions(case: &Case, motor: Option<&Motor>) -> SdpsResult<Vec<String>> {
+    let m = &case.motor;
+    let mut out = Vec::new();
+    if m.kind == MotorKind::None {
+        return Ok(out);
+    }
+    if m.nozzle_exit_station_m.is_none() {
+        out.push(format!(
+            "motor.nozzle_exit_station_m: the vehicle's aft end, {:.3} m",
+            vehicle_length_m(case)
+        ));
+    }
+    if m.kind == MotorKind::Hybrid && m.c_star_efficiency.is_none() {
+        out.push(format!(
+            "motor.c_star_efficiency: {}",
+            crate::case::motor::DEFAULT_C_STAR_EFFICIENCY
+        ));
+    }
+    if let Some(Motor::Curve(curve_motor)) = motor.filter(|_| m.kind == MotorKind::Curve) {
+        let in_file = curve_motor.curve.propellant_mass_kg;
+        let given = m.propellant_mass_kg.is_some() || m.oxidizer_mass_kg.is_some() || m.fuel_mass_kg.is_some();
+        let in_components = vehicle_parts(case)?.is_some_and(|p| p.holds_propellant());
+        if !given && !in_components {
+            out.push(format!("motor propellant: {in_file:.4} kg, the curve file's"));
+        } else if in_file > 0.0 && in_file != curve_motor.propellant_mass_kg {
+            out.push(format!(
+                "motor propellant: {:.4} kg from the case, not the curve file's {in_file:.4} kg",
+                curve_motor.propellant_mass_kg
+            ));
+        }
+    }
+    for c in &case.vehicle.components {
+        let tank = c.shape == crate::case::vehicle::ComponentShape::OxidizerTank;
+        if tank && c.temperature_k.is_none() && c.liquid_density_kg_m3.is_none() {
+            out.push(format!(
+                "vehicle.components.{}.temperature_k: the air at the pad ({:.2} K), saturated N2O",
+                c.name,
+                parts::pad_temperature_k(case)?
+            ));
+        }
+    }
+    Ok(out)
 }
 
 /// Environment of the flight.
@@ -281,11 +326,17 @@ impl FlightSetup {
             })
             .collect();
         let s = &case.simulation;
+        let aero = flown_aerodynamics(case)?;
+        let motor = motor(case)?;
+        let mut assumptions = aero.assumptions;
+        assumptions.extend(motor_assumptions(case, motor.as_ref())?);
         Ok(FlightSetup {
             name: case.name.clone(),
             mass: Box::new(mass(case)?),
-            aero: aerodynamics(case)?,
-            motor: motor(case)?,
+            aero: aero.model,
+            aero_sources: aero.sources,
+            assumptions,
+            motor,
             env,
             parachutes,
             pad,

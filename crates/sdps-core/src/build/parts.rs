@@ -226,7 +226,7 @@ fn reference_diameter_m(case: &Case) -> f64 {
 }
 
 /// The air temperature at the pad: the standard atmosphere with the case's offsets.
-fn pad_temperature_k(case: &Case) -> SdpsResult<f64> {
+pub(crate) fn pad_temperature_k(case: &Case) -> SdpsResult<f64> {
     let a = &case.environment.atmosphere;
     let atm = StandardAtmosphere::with_offsets(&LaunchDayOffsets {
         temperature_offset_k: a.temperature_offset_k,

@@ -217,6 +217,14 @@ impl Case {
                 ))
             }
         }
+        if a.geometry.is_some() && !self.vehicle.components.is_empty() {
+            return Err(SdpsError::Config(
+                "aerodynamics.geometry: not used with [[vehicle.components]]: the components already describe \
+                 the outer shape the estimate flies; remove [aerodynamics.geometry] (or give the vehicle as \
+                 [vehicle.mass])"
+                    .into(),
+            ));
+        }
         if a.power_on_table.is_some() && a.table.is_none() {
             return Err(SdpsError::Config(
                 "aerodynamics.power_on_table: goes with aerodynamics.table (the power-off set)".into(),

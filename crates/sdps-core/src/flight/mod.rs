@@ -15,7 +15,7 @@ pub mod summary;
 
 pub use events::FlightEvent;
 pub use recovery::{DeployTrigger, Parachute};
-pub use summary::{EndReason, Summary};
+pub use summary::{AeroSources, EndReason, Summary};
 
 use crate::dynamics::eom::{DynamicsOptions, Environment};
 use crate::dynamics::models::{AeroModel, MassModel};
@@ -83,6 +83,10 @@ pub struct FlightSetup {
     pub max_time_s: f64,
     pub output_step_s: f64,
     pub stop_at_ground: bool,
+    /// Where the aerodynamic coefficients come from (copied to the summary).
+    pub aero_sources: AeroSources,
+    /// Defaults assumed where the case was silent (copied to the summary).
+    pub assumptions: Vec<String>,
 }
 
 /// A simulated flight: its history, events and summary.

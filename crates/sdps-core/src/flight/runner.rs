@@ -137,6 +137,8 @@ impl<'a> Runner<'a> {
             events: Vec::new(),
             summary: Summary {
                 name: setup.name.clone(),
+                aerodynamics: setup.aero_sources.clone(),
+                assumed_defaults: setup.assumptions.clone(),
                 ..Summary::default()
             },
             mode: if matches!(setup.start, Start::Rail(_)) {
@@ -380,6 +382,23 @@ impl<'a> Runner<'a> {
         s.max_yaw_rate_deg_s = s.max_yaw_rate_deg_s.max(w.z.abs());
         let ned = self.setup.pad.ned_m(&e.local.r_ecef_m);
         s.max_horizontal_distance_m = s.max_horizontal_distance_m.max(ned.x.hypot(ned.y));
+        if self.mode == Mode::Free && self.phase(t) == Phase::Powered {
+            if let Some(margin) = self.static_margin_cal(&e) {
+                let s = &mut self.summary;
+                s.static_margin_min_powered_cal =
+                    Some(s.static_margin_min_powered_cal.map_or(margin, |m| m.min(margin)));
+                s.static_margin_max_powered_cal =
+                    Some(s.static_margin_max_powered_cal.map_or(margin, |m| m.max(margin)));
+            }
+        }
+    }
+
+    /// (CP - CG) / reference diameter, cal, as the history records it (None
+    /// when the aerodynamics gives no CP, e.g. a six-component table).
+    fn static_margin_cal(&self, e: &Evaluation) -> Option<f64> {
+        let cp = e.aero.cp_station_m?;
+        let margin = (cp - e.mass.cg_station_m()) / self.setup.pad.reference_diameter_m;
+        margin.is_finite().then_some(margin)
     }
 
     fn run(mut self) -> Flight {
@@ -564,6 +583,8 @@ impl<'a> Runner<'a> {
                 self.summary.rail_exit_time_s = Some(t);
                 self.summary.rail_exit_speed_m_s = Some(speed);
                 self.mode = Mode::Free;
+                let e = self.evaluate(t, y, None);
+                self.summary.static_margin_at_rail_exit_cal = self.static_margin_cal(&e);
                 self.event(FlightEvent::RailExit.name(), t, y);
             }
             FlightEvent::Apogee => {

@@ -44,6 +44,28 @@ pub struct Event {
     pub altitude_agl_m: f64,
 }
 
+/// Words for where a family of aerodynamic coefficients came from ([`AeroSources`]).
+pub const SOURCE_TABLE: &str = "table";
+pub const SOURCE_COMPONENTS: &str = "estimated from the components";
+pub const SOURCE_GEOMETRY: &str = "estimated from aerodynamics.geometry";
+pub const SOURCE_CONSTANT: &str = "constant";
+pub const SOURCE_NONE: &str = "none";
+
+/// Which aerodynamics a flight flew: one word for the whole (`table`,
+/// `estimated`, `mixed` or `constant`), the table file when there is one, and
+/// the source of each family of coefficients (`SOURCE_*`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct AeroSources {
+    pub kind: String,
+    pub table: Option<String>,
+    /// The axial force (drag at zero incidence).
+    pub drag: String,
+    pub normal_force: String,
+    pub centre_of_pressure: String,
+    /// The damping derivatives Clp, Cmq, Cnr (one word, or one per derivative).
+    pub damping: String,
+}
+
 /// The flight summary. Quantities that did not occur (no rail, no motor, no
 /// impact within the time) are `None`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
@@ -91,6 +113,15 @@ pub struct Summary {
     /// Time spent outside the aerodynamic table (Mach, alpha or beta clamped at its edge), s.
     pub time_outside_aero_table_s: f64,
     pub end_reason: String,
+    /// The aerodynamics flown.
+    pub aerodynamics: AeroSources,
+    /// Static margin (CP - CG) / reference diameter when the vehicle leaves the rail, cal.
+    pub static_margin_at_rail_exit_cal: Option<f64>,
+    /// Smallest and largest static margin over the powered ascent after the rail, cal.
+    pub static_margin_min_powered_cal: Option<f64>,
+    pub static_margin_max_powered_cal: Option<f64>,
+    /// Defaults the flight assumed where the case was silent, one line each.
+    pub assumed_defaults: Vec<String>,
     pub steps: u64,
     pub evaluations: u64,
 }
