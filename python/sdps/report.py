@@ -9,6 +9,28 @@ def _fmt(value, unit="", digits=1):
     return f"{value:,.{digits}f}{(' ' + unit) if unit else ''}"
 
 
+def aerodynamics_text(aero: dict | None) -> str:
+    """One line naming the aerodynamics flown and where each coefficient came from."""
+    if not aero:
+        return "-"
+    what = aero.get("kind", "")
+    if aero.get("table"):
+        what += f" {aero['table']}"
+    parts = [f"drag: {aero.get('drag')}", f"normal force: {aero.get('normal_force')}",
+             f"CP: {aero.get('centre_of_pressure')}", f"damping: {aero.get('damping')}"]
+    return f"{what} ({'; '.join(parts)})"
+
+
+def stability_text(s: dict) -> str:
+    """Static margins at rail exit and over the powered ascent, in calibres."""
+    exit_cal = s.get("static_margin_at_rail_exit_cal")
+    lo, hi = s.get("static_margin_min_powered_cal"), s.get("static_margin_max_powered_cal")
+    text = f"{_fmt(exit_cal, 'cal', 2)} at rail exit" if exit_cal is not None else "no CP at rail exit"
+    if lo is not None:
+        text += f", {lo:.2f} to {hi:.2f} cal powered"
+    return text
+
+
 def summary_table(summary: dict, events: list | None = None) -> str:
     """The summary as an aligned two-column table."""
     s = summary
@@ -31,6 +53,8 @@ def summary_table(summary: dict, events: list | None = None) -> str:
         ("Apogee", f"{_fmt(s.get('apogee_agl_m'), 'm AGL', 1)} ({_fmt(s.get('apogee_msl_m'), 'm MSL', 1)}) "
                    f"at t = {_fmt(s.get('apogee_time_s'), 's', 2)}" if s.get("apogee_agl_m") is not None else "-"),
     ]
+    rows.insert(1, ("Aerodynamics", aerodynamics_text(s.get("aerodynamics"))))
+    rows.insert(2, ("Static margin", stability_text(s)))
     rows = [r for r in rows if r is not None]
     for d in s.get("deployments", []):
         rows.append((f"Deploy {d['name']}", f"t = {d['time_s']:.2f} s, {d['altitude_agl_m']:,.0f} m AGL, "
@@ -46,5 +70,7 @@ def summary_table(summary: dict, events: list | None = None) -> str:
         rows.append(("Outside aero table", _fmt(s["time_outside_aero_table_s"], "s", 2)))
     rows.append(("End", s.get("end_reason", "")))
     rows.append(("Integrator", f"{s.get('steps', 0)} steps, {s.get('evaluations', 0)} evaluations"))
+    for i, line in enumerate(s.get("assumed_defaults", [])):
+        rows.append(("Assumed" if i == 0 else "", line))
     width = max(len(r[0]) for r in rows)
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)

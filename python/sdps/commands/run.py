@@ -47,6 +47,27 @@ def warn_outside_table(summary: dict) -> None:
               file=sys.stderr)
 
 
+#: Below this static margin (calibres) a vehicle is called marginally stable.
+MARGINAL_STABILITY_CAL = 1.0
+
+
+def warn_stability(summary: dict) -> None:
+    """Warns (stderr) when the static margin off the rail or in the powered ascent is doubtful."""
+    for key, when in (("static_margin_at_rail_exit_cal", "at rail exit"),
+                      ("static_margin_min_powered_cal", "during the powered ascent")):
+        margin = summary.get(key)
+        if margin is None:
+            continue
+        if margin < 0.0:
+            print(f"sdps: warning: the vehicle is statically unstable {when} "
+                  f"(static margin {margin:.2f} cal: the CP is ahead of the CG)", file=sys.stderr)
+            return
+        if margin < MARGINAL_STABILITY_CAL:
+            print(f"sdps: warning: the vehicle is marginally stable {when} "
+                  f"(static margin {margin:.2f} cal, below {MARGINAL_STABILITY_CAL:.1f})", file=sys.stderr)
+            return
+
+
 def main(args: argparse.Namespace) -> int:
     if args.plots:
         plot.formats(args.format)  # a bad option is reported before the flight, not after
@@ -55,6 +76,7 @@ def main(args: argparse.Namespace) -> int:
     flight = sdps.simulate(args.case)
     print(summary_table(flight.summary, flight.events))
     warn_outside_table(flight.summary)
+    warn_stability(flight.summary)
     if not args.no_files:
         outdir = output_dir(args.case, args.output)
         paths = write_results(flight, outdir)

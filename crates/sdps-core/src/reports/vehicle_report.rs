@@ -404,9 +404,10 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
         }
     }
     if report.oxidizer_mass_kg + report.fuel_mass_kg == 0.0 {
+        // A hybrid's tank and grain as the motor fills them, else the motor section's split.
         let m = &case.motor;
-        report.oxidizer_mass_kg = m.oxidizer_mass_kg.unwrap_or(0.0);
-        report.fuel_mass_kg = m.fuel_mass_kg.unwrap_or(0.0);
+        report.oxidizer_mass_kg = m.oxidizer_mass_kg.unwrap_or(mass.oxidizer_mass_kg);
+        report.fuel_mass_kg = m.fuel_mass_kg.unwrap_or(mass.fuel_mass_kg);
     }
     Ok(report)
 }
