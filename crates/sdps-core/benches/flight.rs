@@ -4,7 +4,8 @@
 //! Monte Carlo sample does). Prints the steps and evaluations of each flight.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use sdps_core::sim::{Case, FlightSetup};
+use sdps_core::case::Case;
+use sdps_core::flight::FlightSetup;
 use std::path::PathBuf;
 
 fn setup(file: &str) -> FlightSetup {

@@ -7,12 +7,13 @@
 //! `cargo bench -p sdps-core --bench hybrid` runs it.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use sdps_core::case::Case;
+use sdps_core::flight::FlightSetup;
 use sdps_core::propulsion::grain::{self, GrainConfig};
 use sdps_core::propulsion::{
     HybridMotor, HybridMotorConfig, InjectorConfig, InjectorModel, NozzleConfig, TankConfig, TankFill,
 };
-use sdps_core::sim::static_fire::{self, StaticFireOptions};
-use sdps_core::sim::{Case, FlightSetup};
+use sdps_core::reports::static_fire::{self, StaticFireOptions};
 
 fn motor() -> HybridMotor {
     let preset = grain::paraffin_n2o();

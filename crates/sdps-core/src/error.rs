@@ -61,7 +61,7 @@ impl SdpsError {
     /// - [`SdpsError::Config`]: the key path that leads the message
     ///   (`"<key>: <reason>"`, `"<key> = <value>: <reason>"` or
     ///   `"<key> (<name>): <reason>"`). A leading case-file path, as
-    ///   [`Case::from_path`](crate::sim::Case::from_path) writes it
+    ///   [`Case::from_path`](crate::case::Case::from_path) writes it
     ///   (`"<file>: <key>: <reason>"`), is skipped: a first part that holds a
     ///   path separator or ends in `.toml` or `.json` is taken for a file.
     ///   `None` when the message does not start with a key path (a component

@@ -4,8 +4,9 @@
 use nalgebra::Vector3;
 use sdps_core::aero::import::merge_power;
 use sdps_core::aero::{AeroTable, Coef, CoefficientScale, TableAero};
+use sdps_core::build::simulate;
+use sdps_core::case::Case;
 use sdps_core::dynamics::models::{AeroInput, AeroModel};
-use sdps_core::sim::{simulate, Case};
 use std::path::Path;
 
 fn table(text: &str) -> AeroTable {
@@ -277,7 +278,7 @@ fn flights_record_the_time_spent_outside_the_table() {
     assert!((g.summary.max_mach - f.summary.max_mach).abs() < 1e-9);
     let above: f64 = {
         // Time above Mach 0.5 from the recorded history (0.1 s spacing).
-        let mach = sdps_core::sim::history::column("mach");
+        let mach = sdps_core::flight::history::column("mach");
         let rows = &f.history.rows;
         rows.windows(2)
             .filter(|w| w[1][mach] > 0.5)

@@ -8,7 +8,8 @@
 //!   s(t) = c [t - (m / mdot) ln(m0 / m)] - g sin(theta) t^2 / 2
 //! (integrate dv/dt = F/m - g sin(theta) twice).
 
-use sdps_core::sim::{Case, FlightSetup};
+use sdps_core::case::Case;
+use sdps_core::flight::FlightSetup;
 use std::path::Path;
 
 const G0: f64 = 9.80665;

@@ -14,7 +14,9 @@
 //! A golden changes only on purpose: `SDPS_BLESS=1 cargo test --test golden`
 //! rewrites the snapshots, and the commit that carries them says why.
 
-use sdps_core::sim::{history, vehicle_report::vehicle_report, Case, FlightSetup};
+use sdps_core::case::Case;
+use sdps_core::flight::{history, FlightSetup};
+use sdps_core::reports::vehicle_report::vehicle_report;
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 

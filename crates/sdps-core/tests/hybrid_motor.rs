@@ -7,8 +7,9 @@
 //! Biblarz eq. 3-29), and the tank's thermodynamics (pressure falls in an
 //! adiabatic blowdown; vapour only after liquid runout).
 
-use sdps_core::sim::static_fire::{self, StaticFireOptions, COLUMNS};
-use sdps_core::sim::{Case, FlightSetup};
+use sdps_core::case::Case;
+use sdps_core::flight::FlightSetup;
+use sdps_core::reports::static_fire::{self, StaticFireOptions, COLUMNS};
 use sdps_core::SdpsError;
 use std::path::{Path, PathBuf};
 
@@ -163,7 +164,7 @@ fn flight_integrates_the_motor_with_its_events() {
     // flows) equal the propellant the motor states say is gone.
     let y = &flight.final_state;
     let motor = match setup.motor.as_ref().unwrap() {
-        sdps_core::sim::motors::Motor::Hybrid(h) => &h.motor,
+        sdps_core::flight::motor::Motor::Hybrid(h) => &h.motor,
         _ => unreachable!(),
     };
     let n = 13;
@@ -182,8 +183,8 @@ fn flight_integrates_the_motor_with_its_events() {
     // Impulse: the integrated state against the recorded history's thrust.
     let h = &flight.history;
     let (ti, fi) = (
-        sdps_core::sim::history::column("time_s"),
-        sdps_core::sim::history::column("thrust_n"),
+        sdps_core::flight::history::column("time_s"),
+        sdps_core::flight::history::column("thrust_n"),
     );
     let mut quad = 0.0;
     for w in h.rows.windows(2) {
@@ -195,8 +196,8 @@ fn flight_integrates_the_motor_with_its_events() {
     assert!(rel(quad, total) < 2e-3, "{quad} vs {total}");
     // Thrust rises with altitude by exactly the pressure term at equal chamber state.
     let (pi, mi) = (
-        sdps_core::sim::history::column("pressure_pa"),
-        sdps_core::sim::history::column("mass_kg"),
+        sdps_core::flight::history::column("pressure_pa"),
+        sdps_core::flight::history::column("mass_kg"),
     );
     let ae = std::f64::consts::PI * 0.062f64.powi(2) / 4.0;
     let mut compared = 0;
@@ -234,7 +235,7 @@ fn flight_integrates_the_motor_with_its_events() {
 fn mass_model_rates_match_the_motor_flows() {
     let case = phoenix();
     let setup = FlightSetup::from_case(&case).unwrap();
-    let sdps_core::sim::motors::Motor::Hybrid(h) = setup.motor.as_ref().unwrap() else {
+    let sdps_core::flight::motor::Motor::Hybrid(h) = setup.motor.as_ref().unwrap() else {
         unreachable!()
     };
     let mass = sdps_core::build::mass(&case).unwrap();

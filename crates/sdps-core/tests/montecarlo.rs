@@ -1,8 +1,8 @@
 //! Monte Carlo runner: determinism over threads, checks before any flight,
 //! failure injection and fault isolation, sweeps.
 
+use sdps_core::case::Case;
 use sdps_core::montecarlo::{table, Column, Plan, Status};
-use sdps_core::sim::Case;
 use std::path::{Path, PathBuf};
 
 fn examples() -> PathBuf {

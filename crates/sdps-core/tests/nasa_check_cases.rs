@@ -13,7 +13,8 @@
 //! atmospheres spread to 0.19 m. Attitude of the free brick agrees to 2.3e-3 deg
 //! between SIM 4 and SIM 6.
 
-use sdps_core::sim::{flight::FlightSetup, history, Case};
+use sdps_core::case::Case;
+use sdps_core::flight::{history, FlightSetup};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 

@@ -9,10 +9,12 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
+use sdps_core::build;
+use sdps_core::build::parts::vehicle_parts;
+use sdps_core::case::Case;
 use sdps_core::dynamics::models::{MassModel, MassSample};
-use sdps_core::sim::vehicle_parts::vehicle_parts;
-use sdps_core::sim::vehicle_report::vehicle_report;
-use sdps_core::sim::{build, Case, FlightSetup};
+use sdps_core::flight::FlightSetup;
+use sdps_core::reports::vehicle_report::vehicle_report;
 use sdps_core::vehicle::{Fill, FinSet, MassModel as _, MassProperties, TrapezoidalFin};
 
 /// Closed forms in floating point agree to a few ulps; 1e-12 relative leaves

@@ -15,9 +15,10 @@ use sdps_core::env::earth::{ecef_to_ned, EarthShape, Geodetic};
 use sdps_core::env::{Gravity, GravityModel, LaunchDayOffsets, StandardAtmosphere};
 use sdps_core::montecarlo::{self, Column, Plan};
 
-use sdps_core::sim::build;
-use sdps_core::sim::history::{self, Phase};
-use sdps_core::sim::{Case, EndReason, FlightSetup};
+use sdps_core::build;
+use sdps_core::case::Case;
+use sdps_core::flight::history::{self, Phase};
+use sdps_core::flight::{EndReason, FlightSetup};
 use sdps_core::SdpsError;
 
 /// The exception classes, defined in Python (`python/sdps/errors.py`).
@@ -445,7 +446,7 @@ fn sweep_plan(case: &PyCase, sets_json: &str) -> PyResult<PyPlan> {
 /// margin) and the side-view outline of every component.
 #[pyfunction]
 fn vehicle_report(case: &PyCase) -> PyResult<String> {
-    let report = sdps_core::sim::vehicle_report::vehicle_report(&case.inner).map_err(to_py_err)?;
+    let report = sdps_core::reports::vehicle_report::vehicle_report(&case.inner).map_err(to_py_err)?;
     Ok(serde_json::to_string(&report).expect("a report serialises"))
 }
 
@@ -533,7 +534,7 @@ fn estimate_aero_geometry<'py>(
 #[pyfunction]
 #[pyo3(signature = (case, ambient_pressure_pa=None))]
 fn static_fire<'py>(py: Python<'py>, case: &PyCase, ambient_pressure_pa: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
-    use sdps_core::sim::static_fire;
+    use sdps_core::reports::static_fire;
     let fire = py
         .allow_threads(|| static_fire::fire_case(&case.inner, ambient_pressure_pa))
         .map_err(to_py_err)?;
