@@ -212,7 +212,7 @@ pub struct WindConfig {
 }
 
 /// The vehicle: reference dimensions, and its mass properties either built
-/// from `[[vehicle.components]]` (see [`vehicle::ComponentConfig`]) or given directly
+/// from `[[vehicle.components]]` (see `ComponentConfig`) or given directly
 /// as `[vehicle.mass]` (exactly one of the two).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
