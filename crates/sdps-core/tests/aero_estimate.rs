@@ -19,11 +19,13 @@ fn rocket(shape: NoseShape, fins: bool) -> AeroGeometry {
             shape_parameter: None,
             length_m: 0.5,
             diameter_m: D,
+            roughness_m: None,
         },
         body: vec![BodySection {
             length_m: 1.5,
             diameter_m: D,
             aft_diameter_m: None,
+            roughness_m: None,
         }],
         fins: if fins {
             vec![FinSetGeometry {
@@ -35,6 +37,7 @@ fn rocket(shape: NoseShape, fins: bool) -> AeroGeometry {
                 thickness_m: 0.004,
                 position_m: 1.8,
                 profile: FinProfile::Square,
+                roughness_m: None,
             }]
         } else {
             vec![]
@@ -201,7 +204,7 @@ fn geometry_from_a_component_list() {
             1.8,
             FinSet::new(TrapezoidalFin::new(0.2, 0.1, 0.1, 0.08, 0.004, 0.05, glass), 4, 0.0),
         ));
-    let g = AeroGeometry::from_vehicle(&v, 60e-6, 0.05).unwrap();
+    let g = AeroGeometry::from_vehicle(&v, 60e-6, 0.05, &|_| Default::default()).unwrap();
     assert_eq!(g.body.len(), 1);
     assert!((g.body[0].length_m - 1.5).abs() < 1e-12 && (g.body[0].diameter_m - 0.1).abs() < 1e-12);
     assert!(g.body[0].aft_diameter_m.is_none());
@@ -212,4 +215,43 @@ fn geometry_from_a_component_list() {
         mach_points(&want, &reference(), &[0.3], 0.0).unwrap()[0],
     );
     assert!((a.cp_station_m - b.cp_station_m).abs() < 1e-12 && (a.cn_alpha_per_rad - b.cn_alpha_per_rad).abs() < 1e-12);
+}
+
+/// Per-surface roughness (a component's finish): the friction term is the sum
+/// over the surfaces of Cf(own roughness) times the wetted area (Niskanen 2009,
+/// eq. 3.85, the Reynolds number on the body length), so finishing only the
+/// fins changes the friction by exactly the fins' share, and giving every
+/// surface the geometry's own roughness changes nothing.
+#[test]
+fn each_surface_takes_the_friction_of_its_own_finish() {
+    use sdps_core::aero::estimate::skin_friction;
+    let base = rocket(NoseShape::TangentOgive, true);
+    let mut same = base.clone();
+    same.nose.roughness_m = Some(60e-6);
+    same.body[0].roughness_m = Some(60e-6);
+    same.fins[0].roughness_m = Some(60e-6);
+    let mut polished_fins = base.clone();
+    polished_fins.fins[0].roughness_m = Some(2e-6);
+    let mach = 0.3;
+    let at = |g: &AeroGeometry| mach_points(g, &reference(), &[mach], 0.0).unwrap()[0].drag.friction;
+    let (f0, f_same, f_pol) = (at(&base), at(&same), at(&polished_fins));
+    assert!((f_same - f0).abs() < 1e-15, "{f_same} vs {f0}");
+    // The fins' wetted area with its thickness correction, 2 n S (1 + 2 t / MAC).
+    let f = &base.fins[0];
+    let (cr, ct) = (f.root_chord_m, f.tip_chord_m);
+    let area = f.span_m * (cr + ct) / 2.0;
+    let mac = 2.0 / 3.0 * (cr + ct - cr * ct / (cr + ct));
+    let fin_wet = (1.0 + 2.0 * f.thickness_m / mac) * 2.0 * f.count as f64 * area;
+    // Sea-level air at Mach 0.3, Reynolds number on the body length (2.0 m).
+    let air = sdps_core::env::StandardAtmosphere::standard().at_unchecked(0.0);
+    let re = mach * air.speed_of_sound_m_s * base.length_m() * air.density_kg_m3 / air.viscosity_pa_s;
+    let expected = (skin_friction(re, mach, 2e-6, base.length_m()) - skin_friction(re, mach, 60e-6, base.length_m()))
+        * fin_wet
+        / reference().area_m2;
+    assert!(expected < 0.0, "polishing lowers the friction");
+    assert!(
+        ((f_pol - f0) - expected).abs() < 1e-6 * f0,
+        "change {} vs {expected}",
+        f_pol - f0
+    );
 }

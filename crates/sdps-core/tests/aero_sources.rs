@@ -209,3 +209,67 @@ fn a_geometry_next_to_components_is_refused() {
         "{err}"
     );
 }
+
+/// Sets a key on every outer component (nose, tubes, transitions, fins).
+fn set_on_outer(t: &mut toml::Table, key: &str, value: toml::Value, fins_only: bool) {
+    for c in t["vehicle"]["components"].as_array_mut().unwrap() {
+        let shape = c["shape"].as_str().unwrap().to_string();
+        let fins = shape == "trapezoidal_fins";
+        let outer = fins || shape == "tube" || shape == "transition" || shape == "tangent_ogive";
+        if (fins_only && fins) || (!fins_only && outer) {
+            c.as_table_mut().unwrap().insert(key.into(), value.clone());
+        }
+    }
+}
+
+#[test]
+fn each_component_sets_its_own_finish_and_fin_cross_section() {
+    let apogee = |t: &toml::Table| {
+        let f = FlightSetup::from_case(&case_of(t)).unwrap().run(false);
+        (f.summary.apogee_agl_m.unwrap(), f.summary.assumed_defaults.clone())
+    };
+    let painted = without_table(validation_vehicle());
+    let mut polished = painted.clone();
+    set_on_outer(&mut polished, "finish", toml::Value::String("polished".into()), false);
+    let mut airfoil = painted.clone();
+    set_on_outer(
+        &mut airfoil,
+        "cross_section",
+        toml::Value::String("airfoil".into()),
+        true,
+    );
+    let (a_paint, notes_paint) = apogee(&painted);
+    let (a_pol, notes_pol) = apogee(&polished);
+    let (a_air, _) = apogee(&airfoil);
+    // Less skin friction, less fin edge drag: higher apogees.
+    assert!(a_pol > a_paint + 100.0, "{a_paint} -> {a_pol}");
+    assert!(a_air > a_paint + 10.0, "{a_paint} -> {a_air}");
+    assert!(notes_paint.iter().any(|n| n.contains("regular paint")));
+    assert!(!notes_pol.iter().any(|n| n.contains("regular paint")), "{notes_pol:?}");
+    // A finish and a roughness height on one component contradict each other.
+    let mut both = polished.clone();
+    set_on_outer(&mut both, "roughness_m", toml::Value::Float(1e-5), true);
+    let err = Case::from_toml_str(&toml::to_string(&both).unwrap(), &examples())
+        .err()
+        .expect("an error")
+        .to_string();
+    assert!(
+        err.contains("roughness_m: give finish or roughness_m, not both"),
+        "{err}"
+    );
+    // A finish on a component that has no outer surface is refused by name.
+    let mut wrong = painted.clone();
+    for c in wrong["vehicle"]["components"].as_array_mut().unwrap() {
+        if c["shape"].as_str() == Some("point_mass") {
+            c.as_table_mut()
+                .unwrap()
+                .insert("finish".into(), toml::Value::String("polished".into()));
+            break;
+        }
+    }
+    let err = Case::from_toml_str(&toml::to_string(&wrong).unwrap(), &examples())
+        .err()
+        .expect("an error")
+        .to_string();
+    assert!(err.contains(".finish: not used by shape = \"point_mass\""), "{err}");
+}

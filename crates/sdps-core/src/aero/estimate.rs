@@ -128,6 +128,8 @@ struct Fins {
     roll_integral: f64,
     thickness: f64,
     profile: FinProfile,
+    /// Surface roughness height, m.
+    roughness: f64,
 }
 
 /// The geometry prepared once for all flow conditions.
@@ -141,6 +143,8 @@ struct Prepared {
     plan_x: f64,
     fins: Vec<Fins>,
     wet_body: f64,
+    /// The body's wetted area by surface roughness: (roughness, area), nose first.
+    wet_body_by_roughness: Vec<(f64, f64)>,
     nose_base_area: f64,
     nose_joint_angle: f64,
     nose_half_angle: f64,
@@ -283,6 +287,7 @@ impl Prepared {
             ln,
             400,
         );
+        let mut wet_body_by_roughness = vec![(segments[0].roughness_m, wet_body)];
         let mut plan_area = simpson(|x| 2.0 * cone.radius_m(x), 0.0, ln, 400);
         let mut plan_moment = simpson(|x| x * 2.0 * cone.radius_m(x), 0.0, ln, 400);
         for s in segments.iter().skip(1) {
@@ -296,7 +301,12 @@ impl Prepared {
                     x_cp: s.x0 + (l * area(s.r1) - v) / da,
                 });
             }
-            wet_body += PI * (s.r0 + s.r1) * (l * l + (s.r1 - s.r0).powi(2)).sqrt();
+            let wet = PI * (s.r0 + s.r1) * (l * l + (s.r1 - s.r0).powi(2)).sqrt();
+            wet_body += wet;
+            match wet_body_by_roughness.last_mut() {
+                Some(last) if last.0 == s.roughness_m => last.1 += wet,
+                _ => wet_body_by_roughness.push((s.roughness_m, wet)),
+            }
             plan_area += l * (s.r0 + s.r1);
             // Centroid of a trapezoid of parallel sides 2 r0, 2 r1.
             let xc = s.x0 + l * (s.r0 + 2.0 * s.r1) / (3.0 * (s.r0 + s.r1).max(1e-300));
@@ -345,6 +355,7 @@ impl Prepared {
                         + (cr + 3.0 * ct) / 12.0 * s.powi(3),
                     thickness: f.thickness_m,
                     profile: f.profile,
+                    roughness: f.roughness_m.unwrap_or(g.roughness_m),
                 }
             })
             .collect();
@@ -357,6 +368,7 @@ impl Prepared {
             plan_x: plan_moment / plan_area,
             fins,
             wet_body,
+            wet_body_by_roughness,
             nose_base_area: area(rn),
             nose_joint_angle: cone.slope(ln).atan(),
             nose_half_angle: rn.atan2(ln),
@@ -450,15 +462,24 @@ impl Prepared {
     fn drag(&self, m: f64, speed_of_sound: f64, kinematic_viscosity: f64, a_ref: f64) -> DragBreakdown {
         let mf = m.max(MIN_FRICTION_MACH);
         let re = mf * speed_of_sound * self.length / kinematic_viscosity;
-        let cf = skin_friction(re, mf, self.roughness, self.length);
         let fineness = self.length / self.d_max;
-        let fin_wet: f64 = self
-            .fins
-            .iter()
-            .map(|f| (1.0 + 2.0 * f.thickness / f.mac) * 2.0 * f.n * f.area)
-            .sum();
-        // N09 eq. 3.85: body wetted area with (1 + 1/(2 f_B)), fins with (1 + 2 t / MAC).
-        let friction = cf * ((1.0 + 1.0 / (2.0 * fineness)) * self.wet_body + fin_wet) / a_ref;
+        let fin_wet = |f: &Fins| (1.0 + 2.0 * f.thickness / f.mac) * 2.0 * f.n * f.area;
+        // N09 eq. 3.85: body wetted area with (1 + 1/(2 f_B)), fins with (1 + 2 t / MAC),
+        // each surface with the friction coefficient of its own roughness (N09
+        // §3.4.1: the roughness-limited Cf is taken per component, the Reynolds
+        // number on the whole body length).
+        let uniform = self.wet_body_by_roughness.iter().all(|w| w.0 == self.roughness)
+            && self.fins.iter().all(|f| f.roughness == self.roughness);
+        let friction = if uniform {
+            let cf = skin_friction(re, mf, self.roughness, self.length);
+            let fins: f64 = self.fins.iter().map(fin_wet).sum();
+            cf * ((1.0 + 1.0 / (2.0 * fineness)) * self.wet_body + fins) / a_ref
+        } else {
+            let cf = |k: f64| skin_friction(re, mf, k, self.length);
+            let body: f64 = self.wet_body_by_roughness.iter().map(|(k, wet)| cf(*k) * wet).sum();
+            let fins: f64 = self.fins.iter().map(|f| cf(f.roughness) * fin_wet(f)).sum();
+            ((1.0 + 1.0 / (2.0 * fineness)) * body + fins) / a_ref
+        };
         let nose_pressure =
             forebody_pressure_drag(m, self.nose_joint_angle, self.nose_half_angle) * self.nose_base_area / a_ref;
         let mut transition_pressure = 0.0;

@@ -36,6 +36,9 @@ pub struct NoseGeometry {
     pub length_m: f64,
     /// Base diameter, m.
     pub diameter_m: f64,
+    /// Surface roughness height of the nose, m (default: the geometry's `roughness_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness_m: Option<f64>,
 }
 
 /// A body section aft of the previous one: a cylinder of `diameter_m`, or a
@@ -47,6 +50,9 @@ pub struct BodySection {
     pub diameter_m: f64,
     #[serde(default)]
     pub aft_diameter_m: Option<f64>,
+    /// Surface roughness height of this section, m (default: the geometry's `roughness_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness_m: Option<f64>,
 }
 
 /// Fin cross-section (Niskanen 2009, §3.4.4).
@@ -79,6 +85,17 @@ pub struct FinSetGeometry {
     pub position_m: f64,
     #[serde(default)]
     pub profile: FinProfile,
+    /// Surface roughness height of the fins, m (default: the geometry's `roughness_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness_m: Option<f64>,
+}
+
+/// What a component's surface adds to the estimate: its own roughness and,
+/// for fins, the cross-section of their edges.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ComponentSurface {
+    pub roughness_m: Option<f64>,
+    pub fin_profile: Option<FinProfile>,
 }
 
 /// The outer geometry for the aerodynamics estimate.
@@ -111,6 +128,8 @@ pub struct Segment {
     pub r0: f64,
     pub r1: f64,
     pub is_nose: bool,
+    /// Surface roughness height, m (resolved: the section's own or the geometry's).
+    pub roughness_m: f64,
 }
 
 impl NoseGeometry {
@@ -155,6 +174,9 @@ impl AeroGeometry {
         let n = &self.nose;
         check_positive(&format!("{prefix}.nose.length_m"), n.length_m)?;
         check_positive(&format!("{prefix}.nose.diameter_m"), n.diameter_m)?;
+        if let Some(k) = n.roughness_m {
+            check_non_negative(&format!("{prefix}.nose.roughness_m"), k)?;
+        }
         n.cone().validate(&format!("{prefix}.nose"))?;
         for (i, s) in self.body.iter().enumerate() {
             let k = format!("{prefix}.body[{i}]");
@@ -162,6 +184,9 @@ impl AeroGeometry {
             check_positive(&format!("{k}.diameter_m"), s.diameter_m)?;
             if let Some(d) = s.aft_diameter_m {
                 check_non_negative(&format!("{k}.aft_diameter_m"), d)?;
+            }
+            if let Some(r) = s.roughness_m {
+                check_non_negative(&format!("{k}.roughness_m"), r)?;
             }
         }
         let length = self.length_m();
@@ -174,6 +199,9 @@ impl AeroGeometry {
             check_non_negative(&format!("{k}.tip_chord_m"), f.tip_chord_m)?;
             check_positive(&format!("{k}.span_m"), f.span_m)?;
             check_positive(&format!("{k}.thickness_m"), f.thickness_m)?;
+            if let Some(r) = f.roughness_m {
+                check_non_negative(&format!("{k}.roughness_m"), r)?;
+            }
             if !f.sweep_m.is_finite() {
                 return Err(SdpsError::invalid(format!("{k}.sweep_m"), f.sweep_m, "a finite number"));
             }
@@ -199,6 +227,7 @@ impl AeroGeometry {
             r0: 0.0,
             r1: r,
             is_nose: true,
+            roughness_m: self.nose.roughness_m.unwrap_or(self.roughness_m),
         }];
         let mut x = self.nose.length_m;
         for s in &self.body {
@@ -210,6 +239,7 @@ impl AeroGeometry {
                 r0,
                 r1,
                 is_nose: false,
+                roughness_m: s.roughness_m.unwrap_or(self.roughness_m),
             });
             x += s.length_m;
         }
@@ -244,10 +274,19 @@ impl AeroGeometry {
     /// Builds the geometry from a component list: the outer profile is the
     /// largest radius of the nose cones, tubes and frusta at each station
     /// (inner parts such as motor tubes and tanks lie inside it); fin sets
-    /// become fin sets at their stations.
-    pub fn from_vehicle(vehicle: &Vehicle, roughness_m: f64, nozzle_exit_diameter_m: f64) -> SdpsResult<Self> {
+    /// become fin sets at their stations. `surface` gives a component's own
+    /// roughness and fin cross-section by its name (None: `roughness_m` and
+    /// square edges); each section of the outer profile takes the roughness of
+    /// the component that forms it.
+    pub fn from_vehicle(
+        vehicle: &Vehicle,
+        roughness_m: f64,
+        nozzle_exit_diameter_m: f64,
+        surface: &dyn Fn(&str) -> ComponentSurface,
+    ) -> SdpsResult<Self> {
         let mut nose = None;
-        let mut pieces: Vec<(f64, f64, f64, f64)> = Vec::new();
+        // (fore station, aft station, fore radius, aft radius, roughness).
+        let mut pieces: Vec<(f64, f64, f64, f64, Option<f64>)> = Vec::new();
         let mut fins = Vec::new();
         for c in &vehicle.components {
             let x = c.position_m;
@@ -270,10 +309,23 @@ impl AeroGeometry {
                         },
                         length_m: n.length_m,
                         diameter_m: 2.0 * n.base_radius_m,
+                        roughness_m: surface(&c.name).roughness_m,
                     });
                 }
-                Shape::Cylinder(t) => pieces.push((x, x + t.length_m, t.outer_radius_m, t.outer_radius_m)),
-                Shape::Frustum(f) => pieces.push((x, x + f.length_m, f.fore_radius_m, f.aft_radius_m)),
+                Shape::Cylinder(t) => pieces.push((
+                    x,
+                    x + t.length_m,
+                    t.outer_radius_m,
+                    t.outer_radius_m,
+                    surface(&c.name).roughness_m,
+                )),
+                Shape::Frustum(f) => pieces.push((
+                    x,
+                    x + f.length_m,
+                    f.fore_radius_m,
+                    f.aft_radius_m,
+                    surface(&c.name).roughness_m,
+                )),
                 Shape::FinSet(f) => fins.push(FinSetGeometry {
                     count: f.count,
                     root_chord_m: f.fin.root_chord_m,
@@ -282,7 +334,8 @@ impl AeroGeometry {
                     sweep_m: f.fin.sweep_m,
                     thickness_m: f.fin.thickness_m,
                     position_m: x,
-                    profile: FinProfile::Square,
+                    profile: surface(&c.name).fin_profile.unwrap_or_default(),
+                    roughness_m: surface(&c.name).roughness_m,
                 }),
                 _ => {}
             }
@@ -306,6 +359,15 @@ impl AeroGeometry {
                 .map(|p| p.2 + (p.3 - p.2) * ((x - p.0) / (p.1 - p.0)).clamp(0.0, 1.0))
                 .fold(0.0, f64::max)
         };
+        // The roughness of the outermost piece at a station.
+        let roughness_at = |x: f64| {
+            pieces
+                .iter()
+                .filter(|p| x >= p.0 - 1e-9 && x <= p.1 + 1e-9)
+                .map(|p| (p.2 + (p.3 - p.2) * ((x - p.0) / (p.1 - p.0)).clamp(0.0, 1.0), p.4))
+                .fold((0.0, None), |best, c| if c.0 > best.0 { c } else { best })
+                .1
+        };
         let mut body = Vec::new();
         for w in xs.windows(2) {
             let (a, b) = (w[0], w[1]);
@@ -318,13 +380,19 @@ impl AeroGeometry {
                 length_m: b - a,
                 diameter_m: 2.0 * r0,
                 aft_diameter_m: ((r1 - r0).abs() > 1e-9).then_some(2.0 * r1),
+                roughness_m: roughness_at(0.5 * (a + b)),
             });
         }
         // Merge consecutive equal cylinders.
         let mut merged: Vec<BodySection> = Vec::new();
         for s in body {
             match merged.last_mut() {
-                Some(p) if p.aft_diameter_m.is_none() && s.aft_diameter_m.is_none() && p.diameter_m == s.diameter_m => {
+                Some(p)
+                    if p.aft_diameter_m.is_none()
+                        && s.aft_diameter_m.is_none()
+                        && p.diameter_m == s.diameter_m
+                        && p.roughness_m == s.roughness_m =>
+                {
                     p.length_m += s.length_m
                 }
                 _ => merged.push(s),

@@ -10,6 +10,6 @@ pub mod model;
 pub mod table;
 
 pub use estimate::{estimate_table, mach_points, DragBreakdown, Estimate, EstimateGrid, MachPoint, Reference};
-pub use geometry::{AeroGeometry, BodySection, FinProfile, FinSetGeometry, NoseGeometry, NoseShape};
+pub use geometry::{AeroGeometry, BodySection, ComponentSurface, FinProfile, FinSetGeometry, NoseGeometry, NoseShape};
 pub use model::{CoefficientScale, DragOverride, TableAero};
 pub use table::{AeroTable, Coef, ForceSet, MachTable};

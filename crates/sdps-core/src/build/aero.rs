@@ -15,7 +15,8 @@
 
 use super::parts::vehicle_parts;
 use crate::aero::{
-    estimate_table, AeroTable, CoefficientScale, DragOverride, Estimate, EstimateGrid, Reference, TableAero,
+    estimate_table, AeroTable, CoefficientScale, ComponentSurface, DragOverride, Estimate, EstimateGrid, Reference,
+    TableAero,
 };
 use crate::case::derived::{reference_area_m2, reference_lengths_m};
 use crate::case::{AeroConfig, Case};
@@ -214,13 +215,30 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
     })
 }
 
-/// The defaults an estimate from the components assumes.
+/// The defaults an estimate from the components assumes: the roughness of
+/// the outer components that give no finish.
 fn estimate_assumptions(case: &Case) -> Vec<String> {
     if case.aerodynamics.geometry.is_some() {
         return Vec::new();
     }
+    let outer = |c: &&crate::case::vehicle::ComponentConfig| {
+        use crate::case::vehicle::ComponentShape as S;
+        c.shape.is_nose() || matches!(c.shape, S::Tube | S::Transition | S::TrapezoidalFins)
+    };
+    let unfinished: Vec<&str> = case
+        .vehicle
+        .components
+        .iter()
+        .filter(outer)
+        .filter(|c| c.surface_roughness_m().is_none())
+        .map(|c| c.name.as_str())
+        .collect();
+    if unfinished.is_empty() {
+        return Vec::new();
+    }
     vec![format!(
-        "vehicle.components: surface roughness {:.0} um (regular paint) for the aerodynamics estimate",
+        "vehicle.components ({}): finish regular paint, {:.0} um roughness",
+        unfinished.join(", "),
         DEFAULT_ROUGHNESS_M * 1e6
     )]
 }
@@ -236,11 +254,20 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
         (Some(g), _) => g,
         (None, Some(parts)) => {
             // The outer shape of the components (nose, tubes, transitions, fins),
-            // with the default paint roughness and the nozzle exit diameter when given.
+            // each with its own finish (default: regular paint) and the fins with
+            // their cross-section, and the nozzle exit diameter when given.
+            let surface = |name: &str| {
+                let c = case.vehicle.components.iter().find(|c| c.name == name);
+                ComponentSurface {
+                    roughness_m: c.and_then(|c| c.surface_roughness_m()),
+                    fin_profile: c.and_then(|c| c.cross_section),
+                }
+            };
             from_components = crate::aero::AeroGeometry::from_vehicle(
                 &parts.fixed_vehicle(),
                 DEFAULT_ROUGHNESS_M,
                 case.motor.nozzle.as_ref().map_or(0.0, |n| n.exit_diameter_m),
+                &surface,
             )?;
             &from_components
         }

@@ -523,6 +523,21 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                 allowed.join(", ")
             )));
         }
+        if c.finish.is_some() && c.roughness_m.is_some() {
+            return Err(SdpsError::Config(format!(
+                "{}: give finish or roughness_m, not both",
+                component_key(&c.name, "roughness_m")
+            )));
+        }
+        if let Some(k) = c.roughness_m {
+            if !(k.is_finite() && (0.0..=0.01).contains(&k)) {
+                return Err(SdpsError::invalid(
+                    component_key(&c.name, "roughness_m"),
+                    k,
+                    "a roughness height from 0 to 0.01 m",
+                ));
+            }
+        }
         let r = Reader {
             c,
             materials: &materials,

@@ -107,12 +107,33 @@ impl ComponentShape {
         }
         match self {
             ComponentShape::Parabolic | ComponentShape::PowerSeries => {
-                with_fill!("length_m", "outer_diameter_m", "wall_m", "shape_parameter")
+                with_fill!(
+                    "length_m",
+                    "outer_diameter_m",
+                    "wall_m",
+                    "shape_parameter",
+                    "finish",
+                    "roughness_m"
+                )
             }
-            s if s.is_nose() => with_fill!("length_m", "outer_diameter_m", "wall_m"),
-            ComponentShape::Tube => with_fill!("length_m", "outer_diameter_m", "wall_m", "inner_diameter_m"),
+            s if s.is_nose() => with_fill!("length_m", "outer_diameter_m", "wall_m", "finish", "roughness_m"),
+            ComponentShape::Tube => with_fill!(
+                "length_m",
+                "outer_diameter_m",
+                "wall_m",
+                "inner_diameter_m",
+                "finish",
+                "roughness_m"
+            ),
             ComponentShape::Bulkhead => with_fill!("length_m", "outer_diameter_m"),
-            ComponentShape::Transition => with_fill!("length_m", "fore_diameter_m", "aft_diameter_m", "wall_m"),
+            ComponentShape::Transition => with_fill!(
+                "length_m",
+                "fore_diameter_m",
+                "aft_diameter_m",
+                "wall_m",
+                "finish",
+                "roughness_m"
+            ),
             ComponentShape::TrapezoidalFins => with_fill!(
                 "count",
                 "root_chord_m",
@@ -120,7 +141,10 @@ impl ComponentShape {
                 "span_m",
                 "sweep_m",
                 "thickness_m",
-                "body_diameter_m"
+                "body_diameter_m",
+                "cross_section",
+                "finish",
+                "roughness_m"
             ),
             ComponentShape::Plate => with_fill!("thickness_m", "width_m", "height_m", "normal"),
             ComponentShape::PointMass => &["mass_kg", "inertia_kg_m2", "products_of_inertia_kg_m2"],
@@ -238,6 +262,57 @@ pub struct ComponentConfig {
     pub liquid_density_kg_m3: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vapour_density_kg_m3: Option<f64>,
+    /// Outer surfaces (nose, tube, transition, fins): the surface finish, for
+    /// the skin friction of the aerodynamics estimate (default: regular paint).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub finish: Option<Finish>,
+    /// Outer surfaces: the roughness height instead of a finish, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness_m: Option<f64>,
+    /// Fins: the shape of the leading and trailing edges (default: square).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cross_section: Option<crate::aero::FinProfile>,
+}
+
+/// Surface finishes and their roughness heights (the values of OpenRocket's
+/// `ExternalComponent.Finish`; the roughness enters the skin friction of
+/// Niskanen 2009, eq. 3.83).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Finish {
+    /// 500 um.
+    Rough,
+    /// 150 um.
+    Unfinished,
+    /// 60 um.
+    RegularPaint,
+    /// 20 um.
+    SmoothPaint,
+    /// 2 um.
+    Polished,
+    /// 0 (a hydraulically smooth surface).
+    Mirror,
+}
+
+impl Finish {
+    /// The roughness height, m.
+    pub fn roughness_m(self) -> f64 {
+        match self {
+            Finish::Rough => 500e-6,
+            Finish::Unfinished => 150e-6,
+            Finish::RegularPaint => 60e-6,
+            Finish::SmoothPaint => 20e-6,
+            Finish::Polished => 2e-6,
+            Finish::Mirror => 0.0,
+        }
+    }
+}
+
+impl ComponentConfig {
+    /// The surface roughness the component gives (a finish or a height), m.
+    pub fn surface_roughness_m(&self) -> Option<f64> {
+        self.roughness_m.or(self.finish.map(Finish::roughness_m))
+    }
 }
 
 impl ComponentConfig {
@@ -272,6 +347,9 @@ impl ComponentConfig {
             f("temperature_k", self.temperature_k.is_some()),
             f("liquid_density_kg_m3", self.liquid_density_kg_m3.is_some()),
             f("vapour_density_kg_m3", self.vapour_density_kg_m3.is_some()),
+            f("finish", self.finish.is_some()),
+            f("roughness_m", self.roughness_m.is_some()),
+            f("cross_section", self.cross_section.is_some()),
         ]
         .into_iter()
         .flatten()
