@@ -80,7 +80,7 @@ fn rooms_import_in_one_direction() {
             &mut v,
         );
     }
-    forbid("case", &["build", "flight", "reports", "sim"], &mut v);
+    forbid("case", &["build", "flight", "reports", "sim", "montecarlo"], &mut v);
     forbid("flight", &["case", "build", "reports", "sim", "montecarlo"], &mut v);
     forbid("build", &["reports", "sim", "montecarlo"], &mut v);
     forbid("reports", &["sim", "montecarlo"], &mut v);

@@ -14,6 +14,7 @@
 
 pub mod check;
 pub mod derived;
+pub mod montecarlo;
 pub mod motor;
 pub mod vehicle;
 
@@ -51,7 +52,7 @@ pub struct Case {
     pub simulation: SimulationConfig,
     /// Monte Carlo dispersion settings (`sdps montecarlo`); a single flight ignores them.
     #[serde(default)]
-    pub montecarlo: Option<crate::montecarlo::MonteCarloConfig>,
+    pub montecarlo: Option<montecarlo::MonteCarloConfig>,
     /// Folder that relative file paths refer to (the case file's folder).
     #[serde(skip)]
     #[schemars(skip)]

@@ -9,7 +9,8 @@
 //! The statistics, the output files, resuming and the Dask backend live in
 //! Python (`sdps.montecarlo`); they call [`Plan::run`] on chunks of indices.
 
-pub mod config;
+/// The `[montecarlo]` section of a case (its schema lives with the case).
+pub use crate::case::montecarlo as config;
 pub mod keypath;
 pub mod runner;
 pub mod sample;
