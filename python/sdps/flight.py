@@ -103,7 +103,7 @@ class Flight:
         flight = cls(None, summary.get("name", outdir.name))
         flight.summary, flight.events, flight.history = summary, events, history
         flight.end_reason = summary.get("end_reason", "")
-        # EndReason::describe (crates/sdps-core/src/sim/summary.rs): "failed: <why>" for a numerical failure.
+        # EndReason::describe (crates/sdps-core/src/flight/summary.rs): "failed: <why>" for a numerical failure.
         flight.failed = flight.end_reason.startswith("failed")
         return flight
 

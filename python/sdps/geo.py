@@ -1,7 +1,7 @@
 """The pad's local frame: geodetic <-> north/east of the launch pad.
 
 The same frame as the history's ``north_m``/``east_m`` columns
-(crates/sdps-core/src/sim/history.rs ``PadFrame``): the pad's NED axes at its
+(crates/sdps-core/src/flight/history.rs ``PadFrame``): the pad's NED axes at its
 WGS 84 ECEF position, ``ned = R_ned_from_ecef (r_ecef - r_pad)``. The rotation is
 the standard ECEF -> NED matrix (e.g. Farrell & Barth, *The Global Positioning
 System and Inertial Navigation*, 1999, eq. 2.30). Maps are drawn in this frame.
