@@ -70,7 +70,7 @@ def budget_table(report: dict[str, Any]) -> str:
                      f"{report['reference_diameter_m']:.3f} m)")
     else:
         lines.append(f"{'static margin (calibers)':<26}{'-':>12}{'-':>12}")
-        lines.append("  (no centre of pressure: the aerodynamics has no normal force)")
+        lines.append("  (no centre of pressure: the aerodynamics gives no normal force; see the notes)")
     lines.append("")
     lines.append(f"propellant: {report['propellant_mass_kg']:.3f} kg (oxidizer {report['oxidizer_mass_kg']:.3f} kg, "
                  f"fuel {report['fuel_mass_kg']:.3f} kg)")

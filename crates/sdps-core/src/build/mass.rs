@@ -14,7 +14,7 @@ use super::parts::vehicle_parts;
 use crate::case::derived::{inertia_tensor, propellant_mass_kg, reference_diameter_m};
 use crate::case::{Case, MotorKind};
 use crate::error::{SdpsError, SdpsResult};
-use crate::propulsion::{HybridMotor, TankState};
+use crate::propulsion::n2o;
 use crate::vehicle::{FuelGrain, MassProperties, OxidizerTank, PropellantPart, VehicleMass};
 
 /// The empty vehicle: the rigid components composed, or `vehicle.mass`.
@@ -56,38 +56,25 @@ fn hybrid_parts(case: &Case) -> SdpsResult<(Vec<PropellantPart>, f64, f64)> {
         g.outer_diameter_m / 2.0,
         config.grain.fuel_density_kg_m3 * g.ports as f64,
     );
-    // The filled tank at ignition: its liquid and vapour densities, for the
-    // proportional drain of a query that brings no motor state.
-    let motor = HybridMotor::new(config).map_err(super::motor::in_case)?;
-    let initial = motor.initial_state();
-    let contents = motor.tank.evaluate(&TankState {
-        n2o_mass_kg: initial[0],
-        internal_energy_j: initial[1],
-    })?;
-    let liquid_volume = contents.liquid_mass_kg / contents.liquid_density_kg_m3;
-    let vapour_volume = geometry.volume_m3 - liquid_volume;
-    let vapour_density = if vapour_volume > 0.0 {
-        contents.vapour_mass_kg / vapour_volume
-    } else {
-        0.0
-    };
-    let fuel = motor
-        .config
-        .grain
-        .fuel_mass_kg(motor.config.grain.initial_port_radius_m);
+    // The tank's saturated liquid and vapour densities at the fill temperature
+    // (ESDU 91022), for the proportional drain of a query that brings no motor
+    // state; a flight always has the motor's own state. Building the motor here
+    // would cost a tank fill and blowdown path per setup (2.5 ms).
+    let saturated = n2o::saturation(n2o::check_temperature("motor.tank.temperature_k", t.temperature_k)?)?;
+    let fuel = config.grain.fuel_mass_kg(config.grain.initial_port_radius_m);
     Ok((
         vec![
             PropellantPart::Tank {
                 tank,
-                liquid_density_kg_m3: contents.liquid_density_kg_m3,
-                vapour_density_kg_m3: vapour_density,
+                liquid_density_kg_m3: saturated.liquid_density_kg_m3,
+                vapour_density_kg_m3: saturated.vapour_density_kg_m3,
             },
             PropellantPart::Grain {
                 grain,
                 initial_port_radius_m: g.port_diameter_m / 2.0,
             },
         ],
-        contents.liquid_mass_kg + contents.vapour_mass_kg,
+        t.n2o_mass_kg,
         fuel,
     ))
 }

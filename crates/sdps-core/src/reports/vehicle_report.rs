@@ -123,7 +123,12 @@ fn centre_of_pressure(case: &Case) -> SdpsResult<(Option<f64>, Option<f64>)> {
     if let Some(cp) = a.cp_station_m {
         return Ok((Some(cp), None));
     }
-    let model = build::aerodynamics(case)?;
+    // The budget does not depend on the aerodynamics: a case whose
+    // aerodynamics cannot be built (a drag-only table with nothing to give the
+    // normal force) still gets its mass report, without a CP.
+    let Ok(model) = build::aerodynamics(case) else {
+        return Ok((None, None));
+    };
     let air = crate::env::StandardAtmosphere::standard().at_unchecked(0.0);
     let alpha = 2f64.to_radians();
     let speed = REPORT_MACH * air.speed_of_sound_m_s;
@@ -401,6 +406,11 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
                 role: "body",
                 polygons: vec![rectangle(0.0, length, -r, r)],
             });
+        }
+    }
+    if cp.is_none() {
+        if let Err(e) = build::aerodynamics(case) {
+            report.notes.push(format!("no centre of pressure: {e}"));
         }
     }
     if report.oxidizer_mass_kg + report.fuel_mass_kg == 0.0 {
