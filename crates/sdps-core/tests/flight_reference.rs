@@ -134,11 +134,56 @@ fn rail_exit_speed_matches_the_rail_equation() {
 }
 
 #[test]
-fn a_motor_too_weak_to_lift_stays_on_the_rail() {
+fn a_motor_too_weak_to_lift_stays_on_the_rail_and_ends_at_burnout() {
     let mut c = case(90.0, 2.0);
-    c.motor.thrust_n = Some(500.0); // weight is 70 kg x 9.81 = 687 N
-    c.simulation.max_time_s = 20.0;
-    let flight = FlightSetup::from_case(&c).unwrap().run(false);
+    // Weight is 70 kg x 9.81 = 687 N at ignition and 50 kg x 9.81 = 490 N at burnout.
+    c.motor.thrust_n = Some(400.0);
+    c.simulation.max_time_s = 3600.0;
+    let flight = FlightSetup::from_case(&c).unwrap().run(true);
     assert_eq!(flight.summary.end_reason, "the vehicle never left the rail");
     assert!(flight.summary.rail_exit_time_s.is_none());
+    // Ended at the burnout (10 s), not after an hour on the rail.
+    assert!(
+        (flight.summary.flight_time_s - 10.0).abs() < 1e-9,
+        "{}",
+        flight.summary.flight_time_s
+    );
+    assert!(flight.history.len() < 200);
+}
+
+#[test]
+fn a_vehicle_that_lifts_late_and_burns_out_on_the_rail_falls_back_to_its_foot() {
+    let mut c = case(90.0, 2.0);
+    // 500 N lifts the vehicle once it is lighter than 51 kg, i.e. for the last
+    // 0.49 s of the 10 s burn, at up to 0.19 m/s^2: it rises about 8 mm, then
+    // slides back after burnout. The rail holds it in both directions: the flight
+    // ends at the foot of the rail, not below the pad.
+    c.motor.thrust_n = Some(500.0);
+    c.simulation.max_time_s = 3600.0;
+    let flight = FlightSetup::from_case(&c).unwrap().run(true);
+    assert_eq!(flight.summary.end_reason, "the vehicle fell back on the rail");
+    assert!(flight.summary.rail_exit_time_s.is_none());
+    assert!(flight.events.iter().any(|e| e.name == "fell_back_on_rail"));
+    let t_end = flight.summary.flight_time_s;
+    assert!(t_end > 10.0 && t_end < 11.0, "{t_end}");
+    let agl = sdps_core::flight::history::column("altitude_agl_m");
+    let lowest = flight.history.rows.iter().map(|r| r[agl]).fold(f64::MAX, f64::min);
+    let highest = flight.history.rows.iter().map(|r| r[agl]).fold(f64::MIN, f64::max);
+    assert!(lowest > -1e-6, "below the pad: {lowest} m");
+    assert!(highest > 1e-4 && highest < 0.01, "rose {highest} m");
+}
+
+#[test]
+fn a_diverging_integration_ends_the_flight_and_names_the_step() {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/validation-vehicle.toml");
+    let mut c = Case::from_path(&path).unwrap();
+    c.simulation.integrator = sdps_core::integrate::IntegratorKind::Euler;
+    c.simulation.step_s = 10.0;
+    let flight = FlightSetup::from_case(&c).unwrap().run(false);
+    let why = &flight.summary.end_reason;
+    assert!(why.starts_with("failed: integration diverged at t = "), "{why}");
+    assert!(
+        why.contains("after a step of") && why.contains("smaller simulation.step_s"),
+        "{why}"
+    );
 }

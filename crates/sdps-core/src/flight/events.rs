@@ -8,6 +8,8 @@
 pub enum FlightEvent {
     /// The aft end of the vehicle leaves the rail.
     RailExit,
+    /// The vehicle, having moved up the rail, slides back to its foot.
+    FellBackOnRail,
     /// The vertical speed relative to the Earth falls through zero.
     Apogee,
     /// The vehicle descends through a parachute's deployment altitude.
@@ -25,6 +27,7 @@ impl FlightEvent {
     pub fn name(self) -> &'static str {
         match self {
             FlightEvent::RailExit => "rail_exit",
+            FlightEvent::FellBackOnRail => "fell_back_on_rail",
             FlightEvent::Apogee => "apogee",
             FlightEvent::DeployAltitude => "deploy_altitude",
             FlightEvent::Impact => "impact",

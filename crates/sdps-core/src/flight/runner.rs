@@ -28,6 +28,14 @@ use std::cell::Cell;
 /// Event location tolerance, s.
 const EVENT_TOL_S: f64 = 1e-6;
 
+/// Travel up the rail beyond which a slide back to its foot counts as falling
+/// back (a vehicle at rest moves by round-off only), m.
+const RAIL_MOVED_M: f64 = 1e-3;
+
+/// A speed no sounding rocket reaches, m/s (four times the Earth's escape
+/// speed): beyond it the integration has diverged.
+const MAX_SPEED_M_S: f64 = 45_000.0;
+
 impl FlightSetup {
     fn propulsion(&self) -> &dyn Propulsion {
         match &self.motor {
@@ -116,6 +124,8 @@ struct Runner<'a> {
     last_eval: Cell<Option<Evaluation>>,
     /// Time of the previous step end seen by `track_maxima`, s.
     last_tracked_s: f64,
+    /// Furthest travel up the rail so far, m.
+    max_rail_travel_m: f64,
 }
 
 impl<'a> Runner<'a> {
@@ -160,6 +170,7 @@ impl<'a> Runner<'a> {
             next_output_s: 0.0,
             last_eval: Cell::new(None),
             last_tracked_s: 0.0,
+            max_rail_travel_m: 0.0,
         }
     }
 
@@ -443,8 +454,8 @@ impl<'a> Runner<'a> {
             {
                 break EndReason::Failed(msg);
             }
-            if y.iter().any(|v| !v.is_finite()) {
-                break EndReason::Failed(format!("the state became non-finite at t = {t:.6} s"));
+            if let Some(why) = self.diverged(t_prev, t, &y, &integ) {
+                break EndReason::Failed(why);
             }
 
             // State events on this step; the earliest wins. The event functions at
@@ -464,8 +475,8 @@ impl<'a> Runner<'a> {
             };
             match self.mode {
                 Mode::Rail => {
+                    let length = setup.start.rail_length_m();
                     if travel0 < 0.0 && travel1 >= 0.0 {
-                        let length = setup.start.rail_length_m();
                         let rail = self.rail_system();
                         let h = integ.locate_event(
                             |tt, yy| rail.travel(tt, yy).0 - length,
@@ -474,6 +485,19 @@ impl<'a> Runner<'a> {
                             &mut scratch,
                         );
                         consider(h.map(|h| h.t), FlightEvent::RailExit);
+                    }
+                    // A vehicle that moved up the rail and slides back to its foot
+                    // (a vehicle resting at the foot wobbles by round-off only).
+                    self.max_rail_travel_m = self.max_rail_travel_m.max(travel1 + length);
+                    if self.max_rail_travel_m > RAIL_MOVED_M && falls(travel0 + length, travel1 + length) {
+                        let rail = self.rail_system();
+                        let h = integ.locate_event(
+                            |tt, yy| rail.travel(tt, yy).0,
+                            Direction::Falling,
+                            EVENT_TOL_S,
+                            &mut scratch,
+                        );
+                        consider(h.map(|h| h.t), FlightEvent::FellBackOnRail);
                     }
                 }
                 Mode::Free | Mode::Descent => {
@@ -569,10 +593,51 @@ impl<'a> Runner<'a> {
                     prev_events = self.event_values(t, &y);
                 }
             }
+            // Resting at the foot of the rail with nothing left to push it: the
+            // flight is over (rather than waiting on the rail until the maximum time).
+            if self.mode == Mode::Rail && self.burnout_done {
+                let (travel, speed) = self.rail_system().travel(t, &y);
+                if travel <= 1e-9 && speed <= 1e-9 {
+                    break EndReason::StayedOnRail;
+                }
+            }
         };
         self.summary.steps = integ.accepted_steps();
         self.summary.evaluations = integ.evaluations();
         self.finish(t, &y, reason)
+    }
+
+    /// Why the integration diverged on the step that just ended, if it did: a
+    /// non-finite state, or a state no flight of this kind reaches (faster than
+    /// the Earth's escape speed several times over, or far below the ground),
+    /// with the step size and the remedy.
+    fn diverged(&self, t_prev: f64, t: f64, y: &[f64], integ: &Integrator) -> Option<String> {
+        let non_finite = y.iter().any(|v| !v.is_finite());
+        let speed_m_s = crate::dynamics::state::velocity(y).norm();
+        let radius_m = crate::dynamics::state::position(y).norm();
+        // A round Earth's centre is 6,357 km below the poles: 1,000 km from it is deep underground.
+        let round = matches!(
+            self.setup.env.earth,
+            crate::dynamics::earth_frame::EarthFrame::Round { .. }
+        );
+        let runaway = speed_m_s > MAX_SPEED_M_S || (round && radius_m < 1.0e6);
+        if !(non_finite || runaway) {
+            return None;
+        }
+        let what = if non_finite {
+            "the state became non-finite".to_string()
+        } else {
+            format!("the state left the physical range (speed {speed_m_s:.3e} m/s)")
+        };
+        let step_s = t - t_prev;
+        let remedy = if integ.is_adaptive() {
+            "lower simulation.rtol/atol or simulation.max_step_s"
+        } else {
+            "use integrator = \"dopri45\" (the default) or a smaller simulation.step_s"
+        };
+        Some(format!(
+            "integration diverged at t = {t:.6} s: {what} after a step of {step_s:.3e} s; {remedy}"
+        ))
     }
 
     /// Handles a located state event; returns the end reason when the flight ends.
@@ -616,6 +681,10 @@ impl<'a> Runner<'a> {
                     }
                 }
                 self.deploy_due(t, y);
+            }
+            FlightEvent::FellBackOnRail => {
+                self.event(FlightEvent::FellBackOnRail.name(), t, y);
+                return Some(EndReason::FellBackOnRail);
             }
             FlightEvent::Impact => {
                 self.event(FlightEvent::Impact.name(), t, y);

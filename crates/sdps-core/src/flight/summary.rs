@@ -10,8 +10,11 @@ pub enum EndReason {
     Impact,
     /// Reached the maximum simulated time.
     MaxTime,
-    /// Never left the rail before the maximum time (thrust below weight, or no thrust).
+    /// Never left the rail: at rest at its foot with the motor burnt out (thrust
+    /// below weight, no thrust), or at the maximum time.
     StayedOnRail,
+    /// Moved up the rail, then slid back to its foot (the motor burnt out on the rail).
+    FellBackOnRail,
     /// The numerical solution failed (the message says why); the partial history is kept.
     Failed(String),
 }
@@ -22,6 +25,7 @@ impl EndReason {
             EndReason::Impact => "ground impact".into(),
             EndReason::MaxTime => "maximum time reached".into(),
             EndReason::StayedOnRail => "the vehicle never left the rail".into(),
+            EndReason::FellBackOnRail => "the vehicle fell back on the rail".into(),
             EndReason::Failed(m) => format!("failed: {m}"),
         }
     }

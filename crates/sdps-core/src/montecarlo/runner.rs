@@ -330,7 +330,7 @@ impl Plan {
                     EndReason::Impact => Status::Ok,
                     EndReason::MaxTime if self.stop_at_max_time => Status::Ok,
                     EndReason::MaxTime => Status::MaxTime,
-                    EndReason::StayedOnRail => Status::StayedOnRail,
+                    EndReason::StayedOnRail | EndReason::FellBackOnRail => Status::StayedOnRail,
                     EndReason::Failed(_) => Status::Failed,
                 };
                 if result.status != Status::Ok {
