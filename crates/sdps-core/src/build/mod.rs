@@ -25,7 +25,7 @@ use crate::error::{SdpsError, SdpsResult};
 use crate::flight::history::PadFrame;
 use crate::flight::hybrid::HybridPropulsion;
 use crate::flight::motor::{BurnPhase, CurveMotor, Motor};
-use crate::flight::{DeployTrigger, Flight, FlightSetup, FreeStart, Parachute, Rail, Start};
+use crate::flight::{DeployTrigger, Flight, FlightSetup, FlightWarning, FreeStart, Parachute, Rail, Start};
 use crate::integrate::IntegratorSettings;
 use crate::propulsion::curve::ThrustCurve;
 use nalgebra::Vector3;
@@ -81,6 +81,82 @@ impl Case {
         vehicle_parts(self)?;
         self.validate_simulation()
     }
+}
+
+/// Warnings about the case itself: no propellant, a curve file whose
+/// propellant the case replaces, an undamped axis of a table, keys the motor
+/// kind does not use (see [`crate::flight::warnings`]).
+fn case_warnings(case: &Case, motor: Option<&Motor>, aero: &crate::flight::AeroSources) -> Vec<FlightWarning> {
+    let mut out = Vec::new();
+    let mut warn = |code: &str, message: String| {
+        out.push(FlightWarning {
+            code: code.to_string(),
+            message,
+            time_s: None,
+        })
+    };
+    let m = &case.motor;
+    if let Some(motor) = motor {
+        if motor.initial_propellant_mass_kg() <= 0.0 {
+            warn(
+                "no_propellant",
+                "the motor carries no propellant: the vehicle's mass does not change during the burn".into(),
+            );
+        }
+        if let Motor::Curve(c) = motor {
+            let in_file = c.curve.propellant_mass_kg;
+            if m.kind == MotorKind::Curve && in_file > 0.0 && (c.propellant_mass_kg - in_file).abs() > 1e-9 * in_file {
+                warn(
+                    "curve_propellant_replaced",
+                    format!(
+                        "the motor's propellant is {:.4} kg from the case, not the curve file's {in_file:.4} kg",
+                        c.propellant_mass_kg
+                    ),
+                );
+            }
+        }
+    }
+    if aero.kind != "constant" && aero.damping.contains(crate::flight::summary::SOURCE_NONE) {
+        warn(
+            "undamped",
+            format!(
+                "the aerodynamics has no damping for some axes ({}): the vehicle is undamped there",
+                aero.damping
+            ),
+        );
+    }
+    let unused: &[(&str, bool)] = match m.kind {
+        MotorKind::ConstantThrust => &[("file", m.file.is_some()), ("designation", m.designation.is_some())],
+        MotorKind::Curve => &[
+            ("thrust_n", m.thrust_n.is_some()),
+            ("burn_time_s", m.burn_time_s.is_some()),
+        ],
+        MotorKind::None => &[
+            ("thrust_n", m.thrust_n.is_some()),
+            ("burn_time_s", m.burn_time_s.is_some()),
+            ("file", m.file.is_some()),
+            ("designation", m.designation.is_some()),
+            ("propellant_mass_kg", m.propellant_mass_kg.is_some()),
+            ("oxidizer_mass_kg", m.oxidizer_mass_kg.is_some()),
+            ("fuel_mass_kg", m.fuel_mass_kg.is_some()),
+        ],
+        MotorKind::Hybrid => &[],
+    };
+    let kind = match m.kind {
+        MotorKind::None => "none",
+        MotorKind::ConstantThrust => "constant_thrust",
+        MotorKind::Curve => "curve",
+        MotorKind::Hybrid => "hybrid",
+    };
+    for (key, given) in unused {
+        if *given {
+            warn(
+                "unused_key",
+                format!("motor.{key}: not used by kind = \"{kind}\" (ignored)"),
+            );
+        }
+    }
+    out
 }
 
 /// The defaults a case's motor assumes, one line each, for the summary.
@@ -328,6 +404,7 @@ impl FlightSetup {
         let s = &case.simulation;
         let aero = flown_aerodynamics(case)?;
         let motor = motor(case)?;
+        let warnings = case_warnings(case, motor.as_ref(), &aero.sources);
         let mut assumptions = aero.assumptions;
         assumptions.extend(motor_assumptions(case, motor.as_ref())?);
         Ok(FlightSetup {
@@ -336,6 +413,7 @@ impl FlightSetup {
             aero: aero.model,
             aero_sources: aero.sources,
             assumptions,
+            warnings,
             motor,
             env,
             parachutes,

@@ -12,10 +12,11 @@ pub mod motor;
 pub mod recovery;
 mod runner;
 pub mod summary;
+pub mod warnings;
 
 pub use events::FlightEvent;
 pub use recovery::{DeployTrigger, Parachute};
-pub use summary::{AeroSources, EndReason, Summary};
+pub use summary::{AeroSources, EndReason, FlightWarning, Summary};
 
 use crate::dynamics::eom::{DynamicsOptions, Environment};
 use crate::dynamics::models::{AeroModel, MassModel};
@@ -87,6 +88,8 @@ pub struct FlightSetup {
     pub aero_sources: AeroSources,
     /// Defaults assumed where the case was silent (copied to the summary).
     pub assumptions: Vec<String>,
+    /// Warnings about the case itself (copied to the summary, before the flight's own).
+    pub warnings: Vec<FlightWarning>,
 }
 
 /// A simulated flight: its history, events and summary.

@@ -15,6 +15,7 @@ use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
 use super::recovery::DeployTrigger;
 use super::summary::{Deployment, EndReason, Event, Summary};
+use super::warnings;
 use super::Start;
 use super::{Flight, FlightSetup};
 use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
@@ -126,6 +127,8 @@ struct Runner<'a> {
     last_tracked_s: f64,
     /// Furthest travel up the rail so far, m.
     max_rail_travel_m: f64,
+    /// Extremes for the warnings.
+    tracked: warnings::Tracked,
 }
 
 impl<'a> Runner<'a> {
@@ -171,6 +174,7 @@ impl<'a> Runner<'a> {
             last_eval: Cell::new(None),
             last_tracked_s: 0.0,
             max_rail_travel_m: 0.0,
+            tracked: warnings::Tracked::default(),
         }
     }
 
@@ -366,6 +370,7 @@ impl<'a> Runner<'a> {
 
     fn track_maxima(&mut self, t: f64, y: &[f64]) {
         let e = self.evaluation_at(t, y);
+        let powered = self.mode == Mode::Free && self.phase(t) == Phase::Powered;
         let s = &mut self.summary;
         if e.mach > s.max_mach {
             s.max_mach = e.mach;
@@ -380,12 +385,28 @@ impl<'a> Runner<'a> {
         self.last_tracked_s = t;
         // Acceleration relative to the Earth, as recorded in the history.
         let acc = history::relative_acceleration(&e, self.setup.env.earth.omega_rad_s()).norm();
-        s.max_acceleration_m_s2 = s.max_acceleration_m_s2.max(acc);
+        if acc > s.max_acceleration_m_s2 {
+            s.max_acceleration_m_s2 = acc;
+            self.tracked.max_acceleration_time_s = t;
+        }
         if self.mode == Mode::Free {
             // Total angle of attack: cos(total) = cos(alpha) cos(beta), the axial
             // component of the unit air-relative velocity.
             let aoa = e.airflow_body.x.clamp(-1.0, 1.0).acos().to_degrees();
             s.max_angle_of_attack_deg = s.max_angle_of_attack_deg.max(aoa);
+            let higher = |m: Option<(f64, f64)>| {
+                if m.is_none_or(|(a, _)| aoa > a) {
+                    Some((aoa, t))
+                } else {
+                    m
+                }
+            };
+            if !self.apogee_done {
+                self.tracked.max_ascent_aoa = higher(self.tracked.max_ascent_aoa);
+            }
+            if powered {
+                self.tracked.max_powered_aoa = higher(self.tracked.max_powered_aoa);
+            }
         }
         let w = e.omega_body_rad_s.map(f64::to_degrees);
         s.max_roll_rate_deg_s = s.max_roll_rate_deg_s.max(w.x.abs());
@@ -393,7 +414,7 @@ impl<'a> Runner<'a> {
         s.max_yaw_rate_deg_s = s.max_yaw_rate_deg_s.max(w.z.abs());
         let ned = self.setup.pad.ned_m(&e.local.r_ecef_m);
         s.max_horizontal_distance_m = s.max_horizontal_distance_m.max(ned.x.hypot(ned.y));
-        if self.mode == Mode::Free && self.phase(t) == Phase::Powered {
+        if powered {
             if let Some(margin) = self.static_margin_cal(&e) {
                 let s = &mut self.summary;
                 s.static_margin_min_powered_cal =
@@ -774,6 +795,9 @@ impl<'a> Runner<'a> {
         s.flight_time_s = t;
         s.under_canopy_at_end = self.mode == Mode::Descent;
         s.end_reason = reason.describe();
+        s.warnings = self.setup.warnings.clone();
+        let flight_warnings = warnings::flight_warnings(s, &self.tracked);
+        s.warnings.extend(flight_warnings);
         if reason == EndReason::Impact {
             let pad = &self.setup.pad;
             let ned = pad.ned_m(&e.local.r_ecef_m);

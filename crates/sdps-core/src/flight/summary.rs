@@ -40,6 +40,16 @@ pub struct Deployment {
     pub speed_m_s: f64,
 }
 
+/// A doubtful aspect of a flight's result (see [`super::warnings`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightWarning {
+    /// A stable code (one of [`super::warnings::WARNING_CODES`]).
+    pub code: String,
+    pub message: String,
+    /// The time it refers to, s (None for the whole flight or the case).
+    pub time_s: Option<f64>,
+}
+
 /// A recorded event.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Event {
@@ -126,6 +136,8 @@ pub struct Summary {
     pub static_margin_max_powered_cal: Option<f64>,
     /// Defaults the flight assumed where the case was silent, one line each.
     pub assumed_defaults: Vec<String>,
+    /// What is physically doubtful about the result, from the case and the flight.
+    pub warnings: Vec<FlightWarning>,
     pub steps: u64,
     pub evaluations: u64,
 }

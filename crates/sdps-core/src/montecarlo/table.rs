@@ -1,8 +1,9 @@
 //! The per-flight table: one row per sample with its index, the values set,
-//! the failures, the status and the outcomes. Missing outcomes (no impact, a
-//! failed sample) are NaN.
+//! the failures, the status, the outcomes and the count of each warning code
+//! (`warn.<code>`). Missing outcomes (no impact, a failed sample) are NaN.
 
 use super::runner::{Plan, SampleResult};
+use crate::flight::warnings::WARNING_CODES;
 use crate::flight::Summary;
 use serde_json::Value;
 
@@ -115,6 +116,22 @@ pub fn table(plan: &Plan, results: &[SampleResult]) -> Vec<(String, Column)> {
                 .collect(),
         ),
     ));
+    // How often each warning was given in each flight (see flight::warnings).
+    for code in WARNING_CODES {
+        cols.push((
+            format!("warn.{code}"),
+            Column::I64(
+                results
+                    .iter()
+                    .map(|r| {
+                        r.summary
+                            .as_ref()
+                            .map_or(0, |s| s.warnings.iter().filter(|w| w.code == code).count() as i64)
+                    })
+                    .collect(),
+            ),
+        ));
+    }
     cols.push((
         "steps".into(),
         Column::I64(
