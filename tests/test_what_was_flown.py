@@ -63,8 +63,23 @@ def test_unstable_vehicle_is_warned_about(tmp_path):
     path = tmp_path / "tiny-fins.json"
     path.write_text(json.dumps(case))
     out = sdps_cli("run", str(path), "--no-files")
-    assert "stable" in out.stderr and "static margin" in out.stderr, out.stderr
-    assert out.stderr.count("\n") == 1  # one line
+    lines = out.stderr.splitlines()
+    assert any("statically unstable at rail exit" in line for line in lines), out.stderr
+    # Every warning is one line of its own.
+    assert lines and all(line.startswith("sdps: warning: ") for line in lines), out.stderr
+
+
+def test_flight_warnings_are_in_the_api_and_the_summary_file(tmp_path):
+    flight = sdps.simulate(str(EXAMPLES / "validation-vehicle-parachute.toml"), record=False)
+    codes = [w["code"] for w in flight.warnings]
+    assert "fast_deployment" in codes
+    fast = next(w for w in flight.warnings if w["code"] == "fast_deployment")
+    assert fast["time_s"] == pytest.approx(flight.summary["deployments"][0]["time_s"], abs=1e-12)
+    out = sdps_cli("run", str(EXAMPLES / "validation-vehicle-parachute.toml"), "-o", str(tmp_path / "o"))
+    assert "parachute main opened at" in out.stderr
+    saved = json.loads((tmp_path / "o" / "summary.json").read_text())["summary"]["warnings"]
+    assert [w["code"] for w in saved] == codes
+    assert [w["code"] for w in sdps.Flight.load(tmp_path / "o").warnings] == codes
 
 
 def test_vehicle_report_of_the_hybrid_counts_its_propellant():

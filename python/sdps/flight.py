@@ -60,6 +60,8 @@ class Flight:
     - ``events``: list of dicts (name, time_s, altitude_agl_m).
     - ``end_reason``: why the flight ended; ``failed`` is True for a numerical failure
       (the partial history is kept).
+    - ``warnings``: what is physically doubtful about the result, a list of dicts
+      (``code``, ``message``, ``time_s``); see docs/reliability.md.
     """
 
     def __init__(self, raw: dict | None, case_name: str):
@@ -106,6 +108,11 @@ class Flight:
         # EndReason::describe (crates/sdps-core/src/flight/summary.rs): "failed: <why>" for a numerical failure.
         flight.failed = flight.end_reason.startswith("failed")
         return flight
+
+    @property
+    def warnings(self) -> list[dict]:
+        """The flight's sanity warnings (code, message, time_s), from its summary."""
+        return list(self.summary.get("warnings", []))
 
     def __repr__(self) -> str:
         s = self.summary

@@ -38,34 +38,18 @@ def write_results(flight: sdps.Flight, outdir: Path) -> list[Path]:
     return paths
 
 
+def print_warnings(summary: dict, codes: set[str] | None = None) -> None:
+    """Prints the flight's sanity warnings (stderr), one line each (only `codes` when given)."""
+    for w in summary.get("warnings", []):
+        if codes is not None and w.get("code") not in codes:
+            continue
+        at = f" (t = {w['time_s']:.2f} s)" if w.get("time_s") is not None else ""
+        print(f"sdps: warning: {w['message']}{at}", file=sys.stderr)
+
+
 def warn_outside_table(summary: dict) -> None:
     """Warns (stderr) when the flight left its aerodynamic table and was clamped."""
-    outside = summary.get("time_outside_aero_table_s") or 0.0
-    if outside > 0.0:
-        print(f"sdps: warning: the flight spent {outside:.2f} s outside its aerodynamic table "
-              "(coefficients held at the table's edge); extend the table's Mach or alpha range",
-              file=sys.stderr)
-
-
-#: Below this static margin (calibres) a vehicle is called marginally stable.
-MARGINAL_STABILITY_CAL = 1.0
-
-
-def warn_stability(summary: dict) -> None:
-    """Warns (stderr) when the static margin off the rail or in the powered ascent is doubtful."""
-    for key, when in (("static_margin_at_rail_exit_cal", "at rail exit"),
-                      ("static_margin_min_powered_cal", "during the powered ascent")):
-        margin = summary.get(key)
-        if margin is None:
-            continue
-        if margin < 0.0:
-            print(f"sdps: warning: the vehicle is statically unstable {when} "
-                  f"(static margin {margin:.2f} cal: the CP is ahead of the CG)", file=sys.stderr)
-            return
-        if margin < MARGINAL_STABILITY_CAL:
-            print(f"sdps: warning: the vehicle is marginally stable {when} "
-                  f"(static margin {margin:.2f} cal, below {MARGINAL_STABILITY_CAL:.1f})", file=sys.stderr)
-            return
+    print_warnings(summary, {"outside_aero_table"})
 
 
 def main(args: argparse.Namespace) -> int:
@@ -75,8 +59,7 @@ def main(args: argparse.Namespace) -> int:
             raise sdps.InputError("--plots writes files: it cannot go with --no-files")
     flight = sdps.simulate(args.case)
     print(summary_table(flight.summary, flight.events))
-    warn_outside_table(flight.summary)
-    warn_stability(flight.summary)
+    print_warnings(flight.summary)
     if not args.no_files:
         outdir = output_dir(args.case, args.output)
         paths = write_results(flight, outdir)
