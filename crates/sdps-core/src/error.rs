@@ -138,12 +138,23 @@ fn config_key(message: &str) -> Option<&str> {
     is_key_path(key).then_some(key)
 }
 
+/// A number as an error message shows it: as Rust prints it, but in
+/// exponent form when very large or very small (1e300 would be 301 digits).
+pub fn compact_number(value: f64) -> String {
+    let a = value.abs();
+    if value.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
 /// Checks that `value` is finite; names the field otherwise.
 pub fn require_finite(field: &str, value: f64) -> SdpsResult<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(SdpsError::invalid(field, value, "a finite number"))
+        Err(SdpsError::invalid(field, compact_number(value), "a finite number"))
     }
 }
 
@@ -152,7 +163,7 @@ pub fn require_positive(field: &str, value: f64) -> SdpsResult<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(SdpsError::invalid(field, value, "a finite number > 0"))
+        Err(SdpsError::invalid(field, compact_number(value), "a finite number > 0"))
     }
 }
 
@@ -161,7 +172,7 @@ pub fn require_non_negative(field: &str, value: f64) -> SdpsResult<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(SdpsError::invalid(field, value, "a finite number >= 0"))
+        Err(SdpsError::invalid(field, compact_number(value), "a finite number >= 0"))
     }
 }
 
@@ -172,7 +183,7 @@ pub fn require_in_range(field: &str, value: f64, lo: f64, hi: f64, unit: &str) -
     } else {
         Err(SdpsError::invalid(
             field,
-            value,
+            compact_number(value),
             format!("a number from {lo} to {hi} {unit}").trim_end().to_string(),
         ))
     }

@@ -28,7 +28,12 @@ fn a_fast_deployment_is_reported_with_its_speed_and_time() {
     let f = fly(&example_text("validation-vehicle-parachute.toml"));
     let d = &f.summary.deployments[0];
     assert!(d.speed_m_s > MAX_DEPLOYMENT_SPEED_M_S, "{}", d.speed_m_s);
-    let w = f.summary.warnings.iter().find(|w| w.code == "fast_deployment").expect("a warning");
+    let w = f
+        .summary
+        .warnings
+        .iter()
+        .find(|w| w.code == "fast_deployment")
+        .expect("a warning");
     assert_eq!(w.time_s, Some(d.time_s));
     assert!(w.message.contains(&format!("{:.1} m/s", d.speed_m_s)), "{}", w.message);
 }
@@ -41,7 +46,12 @@ fn a_short_rail_is_reported_and_a_long_one_is_not() {
     let short = fly(&example_text("validation-vehicle.toml").replace("length_m = 10.0", "length_m = 2.0"));
     let v = short.summary.rail_exit_speed_m_s.unwrap();
     assert!(v < MIN_RAIL_EXIT_SPEED_M_S, "{v}");
-    let w = short.summary.warnings.iter().find(|w| w.code == "low_rail_exit_speed").expect("a warning");
+    let w = short
+        .summary
+        .warnings
+        .iter()
+        .find(|w| w.code == "low_rail_exit_speed")
+        .expect("a warning");
     assert_eq!(w.time_s, short.summary.rail_exit_time_s);
     assert!(w.message.contains(&format!("{v:.1} m/s")), "{}", w.message);
 }
@@ -53,8 +63,18 @@ fn an_unused_motor_key_is_reported() {
         "kind = \"constant_thrust\"\nfile = \"no-such-motor.eng\"",
     );
     let f = fly(&text);
-    let w = f.summary.warnings.iter().find(|w| w.code == "unused_key").expect("a warning");
-    assert!(w.message.starts_with("motor.file: not used by kind = \"constant_thrust\""), "{}", w.message);
+    let w = f
+        .summary
+        .warnings
+        .iter()
+        .find(|w| w.code == "unused_key")
+        .expect("a warning");
+    assert!(
+        w.message
+            .starts_with("motor.file: not used by kind = \"constant_thrust\""),
+        "{}",
+        w.message
+    );
 }
 
 #[test]

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use nalgebra::Vector3;
 
 use crate::case::vehicle::{ComponentConfig, ComponentShape, PlateNormal};
-use crate::case::{Case, MotorKind};
+use crate::case::{bounds, Case, MotorKind};
 use crate::env::{LaunchDayOffsets, StandardAtmosphere};
 use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::n2o;
@@ -154,6 +154,12 @@ impl Reader<'_> {
 
     fn positive(&self, field: &str, v: Option<f64>) -> SdpsResult<f64> {
         let v = self.need(field, v)?;
+        if field.ends_with("_m") {
+            return bounds::positive_at_most(&self.key(field), v, bounds::MAX_DIMENSION_M, "m");
+        }
+        if field.ends_with("_kg") {
+            return bounds::positive_at_most(&self.key(field), v, bounds::MAX_MASS_KG, "kg");
+        }
         crate::error::require_positive(&self.key(field), v)
     }
 
@@ -210,9 +216,16 @@ impl Reader<'_> {
             return self.materials.fill(&self.key("material"), m);
         }
         if let Some(d) = c.density_kg_m3 {
-            return crate::error::require_positive(&self.key("density_kg_m3"), d).map(Fill::density);
+            return bounds::positive_at_most(&self.key("density_kg_m3"), d, bounds::MAX_DENSITY_KG_M3, "kg/m^3")
+                .map(Fill::density);
         }
-        crate::error::require_positive(&self.key("mass_kg"), c.mass_kg.unwrap_or(f64::NAN)).map(Fill::mass)
+        bounds::positive_at_most(
+            &self.key("mass_kg"),
+            c.mass_kg.unwrap_or(f64::NAN),
+            bounds::MAX_MASS_KG,
+            "kg",
+        )
+        .map(Fill::mass)
     }
 }
 
@@ -522,6 +535,13 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                 c.shape.name(),
                 allowed.join(", ")
             )));
+        }
+        for (field, v) in [
+            ("position_m", c.position_m),
+            ("offset_y_m", c.offset_y_m),
+            ("offset_z_m", c.offset_z_m),
+        ] {
+            bounds::within(&component_key(&c.name, field), v, bounds::MAX_DIMENSION_M, "m")?;
         }
         if c.finish.is_some() && c.roughness_m.is_some() {
             return Err(SdpsError::Config(format!(

@@ -18,7 +18,7 @@ impl Case {
         require_in_range("launch.longitude_deg", l.longitude_deg, -180.0, 360.0, "deg")?;
         require_in_range("launch.elevation_m", l.elevation_m, -500.0, 9000.0, "m")?;
         if let Some(rail) = &l.rail {
-            require_positive("launch.rail.length_m", rail.length_m)?;
+            bounds::positive_at_most("launch.rail.length_m", rail.length_m, bounds::MAX_RAIL_LENGTH_M, "m")?;
             if !(rail.elevation_deg.is_finite() && rail.elevation_deg > 0.0 && rail.elevation_deg <= 90.0) {
                 return Err(SdpsError::invalid(
                     "launch.rail.elevation_deg",
@@ -49,6 +49,22 @@ impl Case {
                     for (i, x) in v.iter().enumerate() {
                         require_finite(&format!("initial.{name}[{i}]"), *x)?;
                     }
+                }
+                for (i, v) in init.velocity_ned_m_s.iter().enumerate() {
+                    bounds::within(
+                        &format!("initial.velocity_ned_m_s[{i}]"),
+                        *v,
+                        bounds::MAX_INITIAL_SPEED_M_S,
+                        "m/s",
+                    )?;
+                }
+                for (i, v) in init.body_rates_deg_s.iter().enumerate() {
+                    bounds::within(
+                        &format!("initial.body_rates_deg_s[{i}]"),
+                        *v,
+                        bounds::MAX_INITIAL_RATE_DEG_S,
+                        "deg/s",
+                    )?;
                 }
                 Ok(())
             }
@@ -121,7 +137,7 @@ impl Case {
         let v = &self.vehicle;
         match (v.reference_diameter_m, v.reference_area_m2) {
             (Some(d), None) => {
-                require_positive("vehicle.reference_diameter_m", d)?;
+                bounds::positive_at_most("vehicle.reference_diameter_m", d, bounds::MAX_DIMENSION_M, "m")?;
             }
             (None, Some(a)) => {
                 require_positive("vehicle.reference_area_m2", a)?;
@@ -161,7 +177,13 @@ impl Case {
                 "vehicle.materials: not used without [[vehicle.components]]".into(),
             ));
         }
-        require_positive("vehicle.mass.mass_kg", m.mass_kg)?;
+        bounds::positive_at_most("vehicle.mass.mass_kg", m.mass_kg, bounds::MAX_MASS_KG, "kg")?;
+        bounds::within(
+            "vehicle.mass.cg_station_m",
+            m.cg_station_m,
+            bounds::MAX_DIMENSION_M,
+            "m",
+        )?;
         require_finite("vehicle.mass.cg_station_m", m.cg_station_m)?;
         for (i, name) in ["Ixx", "Iyy", "Izz"].iter().enumerate() {
             let value = m.inertia_kg_m2[i];
@@ -273,21 +295,25 @@ impl Case {
             MotorKind::None => return Ok(()),
             MotorKind::Hybrid => check_hybrid(m)?,
             MotorKind::ConstantThrust => {
-                require_positive(
+                bounds::positive_at_most(
                     "motor.thrust_n",
                     required(
                         "motor.thrust_n",
                         m.thrust_n,
                         "kind = \"constant_thrust\" needs thrust_n",
                     )?,
+                    bounds::MAX_THRUST_N,
+                    "N",
                 )?;
-                require_positive(
+                bounds::positive_at_most(
                     "motor.burn_time_s",
                     required(
                         "motor.burn_time_s",
                         m.burn_time_s,
                         "kind = \"constant_thrust\" needs burn_time_s",
                     )?,
+                    bounds::MAX_BURN_TIME_S,
+                    "s",
                 )?;
                 let in_components = self
                     .vehicle
@@ -371,7 +397,7 @@ impl Case {
                     )))
                 }
             }
-            require_finite(&format!("{key}.cy"), p.cy)?;
+            bounds::within(&format!("{key}.cy"), p.cy, bounds::MAX_CANOPY_CY, "")?;
             require_non_negative(&format!("{key}.delay_s"), p.delay_s)?;
             match p.trigger {
                 Trigger::Apogee => {}
@@ -400,6 +426,30 @@ impl Case {
         require_positive("simulation.max_step_s", s.max_step_s)?;
         require_in_range("simulation.max_time_s", s.max_time_s, 1e-3, 1.0e6, "s")?;
         require_non_negative("simulation.output_step_s", s.output_step_s)?;
+        if s.output_step_s > 0.0 && s.max_time_s / s.output_step_s > bounds::MAX_HISTORY_ROWS {
+            return Err(SdpsError::invalid(
+                "simulation.output_step_s",
+                crate::error::compact_number(s.output_step_s),
+                format!(
+                    "at least {:e} s: max_time_s / output_step_s is at most {:e} recorded rows",
+                    s.max_time_s / bounds::MAX_HISTORY_ROWS,
+                    bounds::MAX_HISTORY_ROWS
+                ),
+            ));
+        }
+        if s.integrator != crate::integrate::IntegratorKind::Dopri45
+            && s.max_time_s / s.step_s > bounds::MAX_FIXED_STEPS
+        {
+            return Err(SdpsError::invalid(
+                "simulation.step_s",
+                crate::error::compact_number(s.step_s),
+                format!(
+                    "at least {:e} s: max_time_s / step_s is at most {:e} steps of a fixed-step integrator",
+                    s.max_time_s / bounds::MAX_FIXED_STEPS,
+                    bounds::MAX_FIXED_STEPS
+                ),
+            ));
+        }
         require_non_negative("simulation.suppress_aero_angles_s", s.suppress_aero_angles_s)?;
         require_non_negative("simulation.suppress_wind_s", s.suppress_wind_s)?;
         Ok(())

@@ -12,6 +12,7 @@
 //! Angles in case files are in degrees and say so in the key; everything else
 //! is SI. Relative file paths are resolved against the case file's folder.
 
+pub mod bounds;
 pub mod check;
 pub mod derived;
 pub mod montecarlo;

@@ -33,6 +33,10 @@ const EVENT_TOL_S: f64 = 1e-6;
 /// back (a vehicle at rest moves by round-off only), m.
 const RAIL_MOVED_M: f64 = 1e-3;
 
+/// Most integrator steps of one flight: a sounding-rocket flight takes a few
+/// thousand; ten million keep a stiff or pathological case to seconds, not hours.
+const MAX_STEPS: u64 = 10_000_000;
+
 /// A speed no sounding rocket reaches, m/s (four times the Earth's escape
 /// speed): beyond it the integration has diverged.
 const MAX_SPEED_M_S: f64 = 45_000.0;
@@ -477,6 +481,12 @@ impl<'a> Runner<'a> {
             }
             if let Some(why) = self.diverged(t_prev, t, &y, &integ) {
                 break EndReason::Failed(why);
+            }
+            if integ.accepted_steps() >= MAX_STEPS {
+                break EndReason::Failed(format!(
+                    "the flight took {MAX_STEPS} integrator steps by t = {t:.3} s without ending: a stiff input \
+                     (a large canopy side force, a tiny tolerance); loosen simulation.rtol or check the case"
+                ));
             }
 
             // State events on this step; the earliest wins. The event functions at

@@ -1,0 +1,76 @@
+//! Every input is bounded before the flight (case/bounds.rs): the mistakes
+//! that once hung the machine, filled the memory or gave NaN with exit 0 are
+//! now one error naming the key, the value and the limit.
+
+use sdps_core::case::Case;
+use std::path::PathBuf;
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+/// The error of the example `file` with one text replacement.
+fn error_of(file: &str, from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(examples().join(file)).unwrap();
+    assert!(text.contains(from), "{file} has no {from:?}");
+    Case::from_toml_str(&text.replacen(from, to, 1), &examples())
+        .err()
+        .unwrap_or_else(|| panic!("{to:?} was accepted"))
+        .to_string()
+}
+
+#[test]
+fn absurd_values_are_refused_with_the_key_and_the_limit() {
+    let vv = "validation-vehicle.toml";
+    let nasa = "nasa/atmos_01_dragless_sphere.toml";
+    for (file, from, to, starts) in [
+        (
+            vv,
+            "output_step_s = 0.1",
+            "output_step_s = 1e-300",
+            "simulation.output_step_s = 1e-300: expected at least",
+        ),
+        (
+            vv,
+            "length_m = 10.0",
+            "length_m = 1.0e6",
+            "launch.rail.length_m = 1000000: expected at most 100 m",
+        ),
+        (
+            vv,
+            "thrust_n = 2500.0",
+            "thrust_n = 1e300",
+            "motor.thrust_n = 1e300: expected at most 10000000 N",
+        ),
+        (
+            vv,
+            "length_m = 3.20",
+            "length_m = 1e300",
+            "vehicle.components.body.length_m = 1e300: expected at most 100 m",
+        ),
+        (
+            nasa,
+            "velocity_ned_m_s = [",
+            "velocity_ned_m_s = [1e300, ",
+            "initial.velocity_ned_m_s[0] = 1e300: expected a number from -10000 to 10000 m/s",
+        ),
+    ] {
+        let e = error_of(file, from, to);
+        assert!(e.starts_with(starts), "{to}: {e}");
+        assert!(!e.contains("000000000000"), "{to}: the value is written compactly: {e}");
+    }
+    let e = error_of(
+        "validation-vehicle-parachute.toml",
+        "name = \"main\"",
+        "name = \"main\"\ncy = 50.0",
+    );
+    assert!(
+        e.starts_with("recovery.parachutes[0].cy = 50: expected a number from -1 to 1"),
+        "{e}"
+    );
+    let e = error_of(vv, "integrator = \"dopri45\"", "integrator = \"euler\"\nstep_s = 1e-6");
+    assert!(
+        e.starts_with("simulation.step_s = 1e-6: expected at least 3.6e-4 s"),
+        "{e}"
+    );
+}
