@@ -375,3 +375,94 @@ fn sounding_file_replaces_wind_and_atmosphere() {
         .to_string();
     assert!(err.contains("line 3") && err.contains("does not increase"), "{err}");
 }
+
+/// Rows of Karney's geodesic test set GeodTest.dat (C. F. F. Karney,
+/// "Test set for geodesics", doi:10.5281/zenodo.32156; the first rows as
+/// geographiclib 2.1's own test suite carries them, MIT): lat1, lon1, azi1,
+/// lat2, lon2, s12 on WGS 84.
+const GEODTEST: [[f64; 6]; 8] = [
+    [
+        35.60777,
+        -139.44815,
+        111.098748429560326,
+        -11.17491,
+        -69.95921,
+        8935244.5604818305,
+    ],
+    [
+        55.52454,
+        106.05087,
+        22.020059880982801,
+        77.03196,
+        197.18234,
+        4105086.1713924406,
+    ],
+    [
+        -21.97856,
+        142.59065,
+        -32.44456876433189,
+        41.84138,
+        98.56635,
+        8394328.894657671,
+    ],
+    [
+        -66.99028,
+        112.2363,
+        173.73491240878403,
+        -12.70631,
+        285.90344,
+        11150344.2312080241,
+    ],
+    [
+        -17.42761,
+        173.34268,
+        -159.033557661192928,
+        -15.84784,
+        5.93557,
+        16076603.1631180673,
+    ],
+    [
+        32.84994,
+        48.28919,
+        150.492927788121982,
+        -56.28556,
+        202.29132,
+        16727068.9438164461,
+    ],
+    [
+        6.96833,
+        52.74123,
+        92.581585386317712,
+        -7.39675,
+        206.17291,
+        17102477.2496958388,
+    ],
+    [
+        -50.56724,
+        -16.30485,
+        -105.439679907590164,
+        -33.56571,
+        -94.97412,
+        6455670.5118668696,
+    ],
+];
+
+#[test]
+fn impact_distance_is_the_wgs84_geodesic_of_karneys_test_set() {
+    for [lat1, lon1, azi1, lat2, lon2, s12] in GEODTEST {
+        let (d, bearing) = earth::distance_bearing(EarthShape::Wgs84, lat1, lon1, lat2, lon2);
+        // The test set is exact to 0.1 nm; the inverse solution to ~15 nm.
+        assert!((d - s12).abs() < 1e-6, "{lat1},{lon1} -> {lat2},{lon2}: {d} vs {s12}");
+        assert!(((bearing - azi1).rem_euclid(360.0)).min((azi1 - bearing).rem_euclid(360.0)) < 1e-9);
+    }
+    // On a sphere the geodesic is the great circle: a quarter meridian is pi R / 2.
+    let r = 6_371_008.8;
+    let (d, bearing) = earth::distance_bearing(EarthShape::Sphere { radius_m: r }, 0.0, 20.0, 90.0, 20.0);
+    assert!((d - std::f64::consts::FRAC_PI_2 * r).abs() < 1e-6 && bearing.abs() < 1e-9);
+    // At sounding-rocket range the mean-radius sphere would be 0.2 % off in the south:
+    // 7.8 km due south of the Overberg pad.
+    let (lat1, lon1) = (-34.5833, 20.3167);
+    let (d, _) = earth::distance_bearing(EarthShape::Wgs84, lat1, lon1, lat1 - 0.0703, lon1);
+    let sphere = r * 0.0703f64.to_radians();
+    assert!((d / sphere - 1.0).abs() > 1e-3, "{d} vs {sphere}");
+}

@@ -289,20 +289,19 @@ pub fn ecef_to_eci_state(
     (r_i, ct * v_ecef + w.cross(&r_i))
 }
 
-/// Great-circle (spherical, mean radius) distance and initial bearing from
-/// point 1 to point 2. Used only for reporting, where its 0.3 % error against
-/// the ellipsoidal geodesic is immaterial at sounding-rocket ranges.
-pub fn distance_bearing(lat1_deg: f64, lon1_deg: f64, lat2_deg: f64, lon2_deg: f64) -> (f64, f64) {
-    const MEAN_RADIUS_M: f64 = 6_371_008.8;
-    let (p1, p2) = (lat1_deg.to_radians(), lat2_deg.to_radians());
-    let dl = (lon2_deg - lon1_deg).to_radians();
-    let dp = p2 - p1;
-    let a = (dp / 2.0).sin().powi(2) + p1.cos() * p2.cos() * (dl / 2.0).sin().powi(2);
-    let d = 2.0 * MEAN_RADIUS_M * a.sqrt().atan2((1.0 - a).sqrt());
-    let y = dl.sin() * p2.cos();
-    let x = p1.cos() * p2.sin() - p1.sin() * p2.cos() * dl.cos();
-    let bearing = y.atan2(x).to_degrees().rem_euclid(360.0);
-    (d, bearing)
+/// Distance along the surface and initial bearing (deg clockwise from north)
+/// from point 1 to point 2: the geodesic on the WGS 84 ellipsoid, or the great
+/// circle of a sphere (Karney 2013, "Algorithms for geodesics", J. Geodesy 87,
+/// through geographiclib-rs, accurate to nanometres). Latitudes are geodetic on
+/// the ellipsoid and geocentric on a sphere, as elsewhere in this module.
+pub fn distance_bearing(shape: EarthShape, lat1_deg: f64, lon1_deg: f64, lat2_deg: f64, lon2_deg: f64) -> (f64, f64) {
+    use geographiclib_rs::{Geodesic, InverseGeodesic};
+    let geodesic = match shape {
+        EarthShape::Wgs84 => Geodesic::wgs84(),
+        EarthShape::Sphere { radius_m } => Geodesic::new(radius_m, 0.0),
+    };
+    let (s12, azi1, _azi2, _a12): (f64, f64, f64, f64) = geodesic.inverse(lat1_deg, lon1_deg, lat2_deg, lon2_deg);
+    (s12, azi1.rem_euclid(360.0))
 }
 
 /// Errors if a position is not finite.

@@ -99,6 +99,8 @@ pub struct PadFrame {
     /// ECEF -> pad NED.
     pub ned_from_ecef: Matrix3<f64>,
     pub flat: bool,
+    /// The Earth's shape (distances along its surface).
+    pub shape: EarthShape,
     /// Reference diameter for the static margin, m.
     pub reference_diameter_m: f64,
 }
@@ -114,6 +116,7 @@ impl PadFrame {
                 earth::ecef_to_ned(geo.latitude_deg, geo.longitude_deg)
             },
             flat,
+            shape,
             reference_diameter_m,
         }
     }

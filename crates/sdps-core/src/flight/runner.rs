@@ -815,6 +815,7 @@ impl<'a> Runner<'a> {
                 (ned.x.hypot(ned.y), ned.y.atan2(ned.x).to_degrees().rem_euclid(360.0))
             } else {
                 earth::distance_bearing(
+                    pad.shape,
                     pad.geo.latitude_deg,
                     pad.geo.longitude_deg,
                     e.local.geo().latitude_deg,
