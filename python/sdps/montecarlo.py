@@ -16,10 +16,14 @@ from the chunks already there. The statistics and landing ellipses are in
 
 from __future__ import annotations
 
+import errno as _errno
 import hashlib
+import io
 import json
 import os
+import re
 import shutil
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
@@ -29,12 +33,43 @@ import pandas as pd
 
 from sdps import _core
 from sdps.dispersion import summarize
+from sdps.errors import InputError, SdpsError
 from sdps.flight import CaseLike, load_case
 
-__all__ = ["monte_carlo", "sweep", "MonteCarloResult", "run_chunk", "parse_set"]
+__all__ = ["monte_carlo", "sweep", "MonteCarloResult", "run_chunk", "parse_set", "OutputWriteError",
+           "FolderLockedError"]
 
 MANIFEST = "manifest.json"
+LOCK = ".sdps.lock"
 DEFAULT_CHUNK = 50
+_OWN_FILES = (MANIFEST, "flights.parquet", "flights.csv", "summary.json")
+_CHUNK_NAME = re.compile(r"chunk-(\d{6})\.parquet")
+
+
+class OutputWriteError(SdpsError):
+    """Writing the results of a run failed (a full disk, a lost mount, no
+    permission): the chunks already written are kept, and a resumed run in the
+    same folder finishes it. ``output`` is the run's folder, ``errno`` the error
+    number of the failed write (``errno.ENOSPC`` for a full disk)."""
+
+    def __init__(self, message: str, *, output: Path, path: str | None = None, errno: int | None = None,
+                 command: str | None = None) -> None:
+        super().__init__(message, path=path)
+        self.output = Path(output)
+        self.errno = errno
+        self.command = command
+
+    def __str__(self) -> str:
+        command = self.command or f"the same run with output={str(self.output)!r}, resume=True"
+        return f"{self.args[0]}; nothing already written is lost: {command} will finish the run"
+
+
+class FolderLockedError(InputError):
+    """Another run holds the lock of the output folder."""
+
+
+def _note(message: str) -> None:
+    print(f"sdps: {message}", file=sys.stderr, flush=True)
 
 
 @dataclass
@@ -117,52 +152,269 @@ def _chunks(samples: int, size: int) -> list[range]:
     return [range(s, min(s + size, samples)) for s in range(0, samples, size)]
 
 
+class _FolderLock:
+    """An exclusive OS lock on ``OUT/.sdps.lock`` (flock on POSIX, a byte-range
+    lock on Windows): held while a run uses the folder, released when the run
+    ends or its process dies, so a killed run leaves no stale lock."""
+
+    def __init__(self, outdir: Path):
+        self.path = outdir / LOCK
+        self.fd: int | None = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            self._acquire()
+        except BlockingIOError:
+            os.close(self.fd)
+            self.fd = None
+            raise FolderLockedError(
+                f"{outdir} is in use by another sdps run (it holds the lock {self.path}): wait for that run to "
+                f"finish, or use another output folder", path=str(self.path)) from None
+
+    def _acquire(self) -> None:
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - Windows
+            import msvcrt
+
+            try:
+                msvcrt.locking(self.fd, msvcrt.LK_NBLCK, 1)
+            except OSError as exc:
+                raise BlockingIOError(str(exc)) from exc
+            return
+        fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing the descriptor releases the lock
+            self.fd = None
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
 class ChunkStore:
     """Finished chunks in ``OUT/chunks/chunk-NNNNNN.parquet`` with a manifest.
 
-    Each chunk is written to a temporary name and renamed when complete, so a
-    killed process leaves only whole chunks; ``resume`` keeps them."""
+    Each chunk is written to a temporary name, its size and sha256 are recorded
+    in ``manifest.json`` (itself replaced atomically), and only then is the chunk
+    renamed to its final name: a killed process leaves only whole chunks, each
+    with its checksum. ``resume`` keeps the chunks whose size and checksum match,
+    and runs again those that are damaged or not recorded. The folder is locked
+    while the store is open (:meth:`close` releases it)."""
 
     def __init__(self, outdir: Path, spec: dict, samples: int, chunk_size: int,
                  resume: bool, overwrite: bool):
         self.outdir = Path(outdir)
         self.dir = self.outdir / "chunks"
-        manifest = {"digest": _digest(spec), "kind": spec["kind"], "samples": samples,
-                    "chunk_size": chunk_size, "sdps": _core.__version__}
+        self.n_chunks = len(_chunks(samples, chunk_size))
+        self.outdir.mkdir(parents=True, exist_ok=True)
+        self.lock = _FolderLock(self.outdir)
+        try:
+            self._open(spec, samples, chunk_size, resume, overwrite)
+        except BaseException:
+            self.lock.release()
+            raise
+
+    def _open(self, spec: dict, samples: int, chunk_size: int, resume: bool, overwrite: bool) -> None:
+        self.manifest: dict = {"digest": _digest(spec), "kind": spec["kind"], "samples": samples,
+                               "chunk_size": chunk_size, "sdps": _core.__version__, "chunks": {}}
         path = self.outdir / MANIFEST
         if path.exists() and not overwrite:
-            old = json.loads(path.read_text())
+            old = self._read_manifest(path)
             if not resume:
-                raise _core.InputError(
+                raise InputError(
                     f"{self.outdir} already holds a run: pass --resume to complete it, "
                     f"or --overwrite to start again")
             same = {k: old.get(k) for k in ("digest", "samples", "chunk_size")} == \
-                   {k: manifest[k] for k in ("digest", "samples", "chunk_size")}
+                   {k: self.manifest[k] for k in ("digest", "samples", "chunk_size")}
             if not same:
-                raise _core.InputError(
+                raise InputError(
                     f"{self.outdir} holds a different run (another case, seed, sample count or "
                     f"chunk size); use another output folder or --overwrite")
-        elif path.exists() and overwrite:
+            self.manifest["chunks"] = dict(old.get("chunks") or {})
+        elif overwrite:
             shutil.rmtree(self.dir, ignore_errors=True)
-        self.dir.mkdir(parents=True, exist_ok=True)
-        for tmp in self.dir.glob("*.tmp"):
-            tmp.unlink()
-        path.write_text(json.dumps(manifest, indent=2) + "\n")
+        try:
+            self.dir.mkdir(parents=True, exist_ok=True)
+            # Left by a killed run (this run holds the lock, so no other is writing them).
+            for tmp in [*self.dir.glob("*.tmp"), *(self.outdir / f"{n}.tmp" for n in _OWN_FILES)]:
+                tmp.unlink(missing_ok=True)
+        except OSError as exc:
+            raise self._write_error(exc, self.dir) from exc
+        self._done = self._verify()
+        self._save_manifest()
+
+    def _read_manifest(self, path: Path) -> dict:
+        """The manifest of the run in the folder; a damaged one is an InputError
+        that says what to do (it cannot be rebuilt: it names the run the chunks
+        belong to)."""
+        try:
+            old = json.loads(path.read_text())
+            problem = None
+            if not isinstance(old, dict):
+                problem = "not a JSON object"
+            elif not all(k in old for k in ("digest", "samples", "chunk_size")):
+                problem = "it lacks the run's digest, sample count or chunk size"
+            elif not isinstance(old.get("chunks", {}), dict) or not all(
+                    isinstance(v, dict) and isinstance(v.get("bytes"), int) and isinstance(v.get("sha256"), str)
+                    for v in old.get("chunks", {}).values()):
+                problem = "its list of chunks is malformed"
+        except (ValueError, UnicodeDecodeError) as exc:
+            problem = f"not valid JSON ({exc})"
+        if problem is not None:
+            raise InputError(
+                f"{path} is damaged ({problem}), so the chunks in {self.dir} cannot be checked: remove the folder "
+                f"{self.outdir} (or pass --overwrite) to start the run again", path=str(path))
+        return old
+
+    def _verify(self) -> set[int]:
+        """The chunks on disk whose size and checksum match the manifest. Damaged
+        and unrecorded chunks are removed (with a note) and will be run again;
+        files that are no chunk of this run are left alone (with a note)."""
+        done: set[int] = set()
+        recorded = self.manifest["chunks"]
+        stray, unrecorded = [], []
+        for p in sorted(self.dir.iterdir()):
+            m = _CHUNK_NAME.fullmatch(p.name)
+            if not m or int(m.group(1)) >= self.n_chunks or not p.is_file():
+                stray.append(p.name)
+                continue
+            entry = recorded.get(p.name)
+            if entry is None:
+                unrecorded.append(p)
+                continue
+            try:
+                data = p.read_bytes()
+            except OSError as exc:
+                data, why = None, f"cannot be read: {exc.strerror or exc}"
+            if data is not None:
+                why = (f"{len(data)} bytes, the manifest says {entry['bytes']}" if len(data) != entry["bytes"]
+                       else "its sha256 differs from the manifest's" if _sha256(data) != entry["sha256"] else None)
+            if why is None:
+                done.add(int(m.group(1)))
+                continue
+            _note(f"warning: {p} is damaged ({why}); running its samples again")
+            del recorded[p.name]
+            self._discard(p)
+        if unrecorded:
+            names = ", ".join(p.name for p in unrecorded[:3]) + (", ..." if len(unrecorded) > 3 else "")
+            _note(f"warning: {len(unrecorded)} chunk file(s) in {self.dir} are not recorded in {MANIFEST} "
+                  f"({names}); running their samples again")
+            for p in unrecorded:
+                self._discard(p)
+        # Only the chunks kept stay recorded (a recorded chunk whose file is missing is run again).
+        self.manifest["chunks"] = {n: e for n, e in recorded.items()
+                                   if (m := _CHUNK_NAME.fullmatch(n)) and int(m.group(1)) in done}
+        if stray:
+            names = ", ".join(stray[:3]) + (", ..." if len(stray) > 3 else "")
+            _note(f"note: ignoring {len(stray)} file(s) in {self.dir} that are no chunk of this run ({names})")
+        return done
+
+    def _discard(self, p: Path) -> None:
+        try:
+            p.unlink()
+        except FileNotFoundError:
+            pass
+        except OSError as exc:
+            raise self._write_error(exc, p) from exc
+
+    def _write_error(self, exc: OSError, path: Path) -> OutputWriteError:
+        what = exc.strerror or str(exc)
+        if exc.errno == _errno.ENOSPC:
+            what = "no space left on the device"
+        return OutputWriteError(f"cannot write {path}: {what}", output=self.outdir, path=str(path),
+                                errno=exc.errno)
+
+    def _save_manifest(self) -> None:
+        path = self.outdir / MANIFEST
+        tmp = path.with_name(MANIFEST + ".tmp")
+        text = json.dumps(self.manifest, indent=2) + "\n"
+        try:
+            with open(tmp, "w") as f:
+                f.write(text)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except OSError as exc:
+            _unlink_quietly(tmp)
+            raise self._write_error(exc, path) from exc
 
     def name(self, chunk: int) -> Path:
         return self.dir / f"chunk-{chunk:06d}.parquet"
 
     def done(self) -> set[int]:
-        return {int(p.stem.split("-")[1]) for p in self.dir.glob("chunk-*.parquet")}
+        return set(self._done)
 
     def write(self, chunk: int, table: pd.DataFrame) -> None:
         final = self.name(chunk)
         tmp = final.with_suffix(".tmp")
-        table.to_parquet(tmp, index=False)
-        os.replace(tmp, final)
+        buf = io.BytesIO()
+        table.to_parquet(buf, index=False)
+        data = buf.getvalue()
+        try:
+            self._write_file(tmp, data)
+        except OSError as exc:
+            _unlink_quietly(tmp)
+            raise self._write_error(exc, final) from exc
+        # Recorded before the rename: every chunk under its final name has its checksum.
+        self.manifest["chunks"][final.name] = {"bytes": len(data), "sha256": _sha256(data)}
+        try:
+            self._save_manifest()
+        except OutputWriteError:
+            del self.manifest["chunks"][final.name]
+            _unlink_quietly(tmp)
+            raise
+        try:
+            os.replace(tmp, final)
+        except OSError as exc:
+            _unlink_quietly(tmp)
+            raise self._write_error(exc, final) from exc
+        self._done.add(chunk)
+
+    @staticmethod
+    def _write_file(path: Path, data: bytes) -> None:
+        with open(path, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
 
     def read_all(self, n_chunks: int) -> pd.DataFrame:
-        return pd.concat([pd.read_parquet(self.name(c)) for c in range(n_chunks)], ignore_index=True)
+        tables = []
+        for c in range(n_chunks):
+            p = self.name(c)
+            entry = self.manifest["chunks"].get(p.name)
+            data = p.read_bytes() if p.exists() else b""
+            if entry is None or len(data) != entry["bytes"] or _sha256(data) != entry["sha256"]:
+                raise OutputWriteError(f"{p} changed on disk during the run", output=self.outdir, path=str(p))
+            tables.append(pd.read_parquet(io.BytesIO(data)))
+        return pd.concat(tables, ignore_index=True)
+
+    def write_outputs(self, table: pd.DataFrame, summary: dict) -> list[Path]:
+        paths = [self.outdir / "flights.parquet", self.outdir / "flights.csv", self.outdir / "summary.json"]
+        texts = [None, table.to_csv(index=False),
+                 json.dumps(summary, indent=2, allow_nan=False, default=_json_default) + "\n"]
+        buf = io.BytesIO()
+        table.to_parquet(buf, index=False)
+        for path, text in zip(paths, texts):
+            data = buf.getvalue() if text is None else text.encode()
+            tmp = path.with_name(path.name + ".tmp")
+            try:
+                self._write_file(tmp, data)
+                os.replace(tmp, path)
+            except OSError as exc:
+                _unlink_quietly(tmp)
+                raise self._write_error(exc, path) from exc
+        return paths
+
+    def close(self) -> None:
+        self.lock.release()
+
+
+def _unlink_quietly(path: Path) -> None:
+    try:
+        path.unlink()
+    except OSError:
+        pass
 
 
 # --- backends ---------------------------------------------------------------
@@ -208,49 +460,50 @@ def _run_dask(spec, todo, scheduler, workers, on_done):
 
 def _execute(spec: dict, samples: int, chunk_size: int, output, resume: bool, overwrite: bool,
              threads: int, scheduler: str | None, workers: int | None,
-             progress: bool | Callable[[int, int], None] | None) -> tuple[pd.DataFrame, Path | None]:
+             progress: bool | Callable[[int, int], None] | None,
+             make_summary: Callable[[pd.DataFrame], dict]) -> tuple[pd.DataFrame, dict, Path | None, list[Path]]:
+    """Runs the chunks not yet done, then summarises the table and, with an
+    output folder, writes the results; the folder stays locked throughout."""
     chunks = _chunks(samples, chunk_size)
     store = ChunkStore(Path(output), spec, samples, chunk_size, resume, overwrite) if output else None
-    results: dict[int, pd.DataFrame] = {}
-    finished = store.done() if store else set()
-    todo = [(c, r) for c, r in enumerate(chunks) if c not in finished]
-    bar = None
-    already = sum(len(chunks[c]) for c in finished)
-    if progress is True:
-        from tqdm import tqdm
-        bar = tqdm(total=samples, initial=already, unit="flight", dynamic_ncols=True, smoothing=0.1)
-
-    def on_done(chunk: int, table: pd.DataFrame) -> None:
-        if store:
-            store.write(chunk, table)
-        else:
-            results[chunk] = table
-        if bar is not None:
-            bar.update(len(table))
-        elif callable(progress):
-            progress(len(table), samples)
-
     try:
-        if scheduler:
-            _run_dask(spec, todo, scheduler, workers, on_done)
+        results: dict[int, pd.DataFrame] = {}
+        finished = store.done() if store else set()
+        todo = [(c, r) for c, r in enumerate(chunks) if c not in finished]
+        bar = None
+        already = sum(len(chunks[c]) for c in finished)
+        if progress is True:
+            from tqdm import tqdm
+            bar = tqdm(total=samples, initial=already, unit="flight", dynamic_ncols=True, smoothing=0.1)
+
+        def on_done(chunk: int, table: pd.DataFrame) -> None:
+            if store:
+                store.write(chunk, table)
+            else:
+                results[chunk] = table
+            if bar is not None:
+                bar.update(len(table))
+            elif callable(progress):
+                progress(len(table), samples)
+
+        try:
+            if scheduler:
+                _run_dask(spec, todo, scheduler, workers, on_done)
+            else:
+                _run_local(spec, todo, threads, on_done)
+        finally:
+            if bar is not None:
+                bar.close()
+        if store:
+            table = store.read_all(len(chunks))
         else:
-            _run_local(spec, todo, threads, on_done)
+            table = pd.concat([results[c] for c in range(len(chunks))], ignore_index=True)
+        summary = make_summary(table)
+        files = store.write_outputs(table, summary) if store else []
+        return table, summary, (store.outdir if store else None), files
     finally:
-        if bar is not None:
-            bar.close()
-    if store:
-        table = store.read_all(len(chunks))
-    else:
-        table = pd.concat([results[c] for c in range(len(chunks))], ignore_index=True)
-    return table, (store.outdir if store else None)
-
-
-def _write_outputs(outdir: Path, table: pd.DataFrame, summary: dict) -> list[Path]:
-    paths = [outdir / "flights.parquet", outdir / "flights.csv", outdir / "summary.json"]
-    table.to_parquet(paths[0], index=False)
-    table.to_csv(paths[1], index=False)
-    paths[2].write_text(json.dumps(summary, indent=2, allow_nan=False, default=_json_default) + "\n")
-    return paths
+        if store:
+            store.close()
 
 
 def _json_default(o):
@@ -266,6 +519,21 @@ def _chunk_size(case: "_core.Case", chunk_size: int | None) -> int:
     if int(chunk_size) < 1:
         raise _core.InputError(f"chunk_size = {chunk_size}: expected at least 1 sample per chunk")
     return int(chunk_size)
+
+
+def _check_something_varies(case: CaseLike, loaded: "_core.Case", mc: Mapping[str, Any]) -> None:
+    """Refuses a Monte Carlo run of identical flights: a case with no input to
+    perturb and no failure to inject."""
+    if mc.get("vary") or mc.get("fail"):
+        return
+    what = str(case) if isinstance(case, (str, os.PathLike)) else repr(loaded.name)
+    has = "its [montecarlo] section has no [[montecarlo.vary]] or [[montecarlo.fail]]" \
+        if json.loads(loaded.to_json()).get("montecarlo") is not None else "it has no [montecarlo] section"
+    raise InputError(
+        f"{what}: nothing to vary ({has}), so every sample would fly the same flight: add a [[montecarlo.vary]] "
+        f"table (key = \"aerodynamics.scale.cd\", dist = \"normal\", relative_sd = 0.1) or a [[montecarlo.fail]] "
+        f"to the case (see docs/montecarlo.md), or use `sdps sweep --set KEY=v1,v2` for chosen values",
+        key="montecarlo")
 
 
 # --- public API ---------------------------------------------------------------
@@ -288,17 +556,21 @@ def monte_carlo(case: CaseLike, samples: int | None = None, seed: int | None = N
     (:class:`sdps.InputError`). Returns the table and the summary statistics.
     """
     loaded = load_case(case)
-    plan = _core.monte_carlo_plan(loaded, samples, seed)
     mc = json.loads(loaded.to_json()).get("montecarlo") or {}
+    _check_something_varies(case, loaded, mc)
+    plan = _core.monte_carlo_plan(loaded, samples, seed)
     spec = _spec(loaded, "montecarlo", samples=plan.samples,
                  seed=int(seed if seed is not None else mc.get("seed", 0)))
     _PLANS[_digest(spec)] = plan
-    table, outdir = _execute(spec, plan.samples, _chunk_size(loaded, chunk_size), output, resume, overwrite,
-                             threads, scheduler, workers, progress)
-    summary = summarize(table, inputs=plan.input_names)
-    summary.update({"case": loaded.name, "samples": plan.samples, "seed": spec["seed"],
-                    "launch_site": _launch_site(loaded)})
-    files = _write_outputs(outdir, table, summary) if outdir else []
+
+    def make_summary(table: pd.DataFrame) -> dict:
+        summary = summarize(table, inputs=plan.input_names)
+        summary.update({"case": loaded.name, "samples": plan.samples, "seed": spec["seed"],
+                        "launch_site": _launch_site(loaded)})
+        return summary
+
+    table, summary, outdir, files = _execute(spec, plan.samples, _chunk_size(loaded, chunk_size), output, resume,
+                                             overwrite, threads, scheduler, workers, progress, make_summary)
     return MonteCarloResult(table, summary, outdir, files)
 
 
@@ -333,10 +605,13 @@ def sweep(case: CaseLike, sets: Iterable[tuple[str, Sequence[Any]]] | Mapping[st
     plan = _core.sweep_plan(loaded, json.dumps(sets_list))
     spec = _spec(loaded, "sweep", sets=sets_list)
     _PLANS[_digest(spec)] = plan
-    table, outdir = _execute(spec, plan.samples, _chunk_size(loaded, chunk_size), output, resume, overwrite,
-                             threads, scheduler, workers, progress)
-    summary = summarize(table, inputs=plan.input_names, ellipses=False)
-    summary.update({"case": loaded.name, "samples": plan.samples, "sets": sets_list,
-                    "launch_site": _launch_site(loaded)})
-    files = _write_outputs(outdir, table, summary) if outdir else []
+
+    def make_summary(table: pd.DataFrame) -> dict:
+        summary = summarize(table, inputs=plan.input_names, ellipses=False)
+        summary.update({"case": loaded.name, "samples": plan.samples, "sets": sets_list,
+                        "launch_site": _launch_site(loaded)})
+        return summary
+
+    table, summary, outdir, files = _execute(spec, plan.samples, _chunk_size(loaded, chunk_size), output, resume,
+                                             overwrite, threads, scheduler, workers, progress, make_summary)
     return MonteCarloResult(table, summary, outdir, files)

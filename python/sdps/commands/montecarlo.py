@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 from pathlib import Path
 
 from sdps.dispersion import format_summary
@@ -39,7 +40,31 @@ def output_dir(case: str, output: str | None, command: str) -> Path:
     return Path(output) if output else Path("out") / f"{Path(case).stem}-{command}"
 
 
+def resume_command(command: str, args: argparse.Namespace, *extra: str) -> str:
+    """The command line that completes this run in its output folder."""
+    words = ["sdps", command, args.case, *extra]
+    if getattr(args, "samples", None) is not None:
+        words += ["-n", str(args.samples)]
+    if getattr(args, "seed", None) is not None:
+        words += ["--seed", str(args.seed)]
+    if args.chunk_size is not None:
+        words += ["--chunk-size", str(args.chunk_size)]
+    words += ["-o", str(output_dir(args.case, args.output, command)), "--resume"]
+    return "`" + shlex.join(words) + "`"
+
+
 def main(args: argparse.Namespace) -> int:
+    import sdps
+    from sdps.montecarlo import OutputWriteError
+
+    try:
+        return run(args)
+    except OutputWriteError as exc:
+        exc.command = resume_command("montecarlo", args)
+        raise
+
+
+def run(args: argparse.Namespace) -> int:
     import sdps
 
     if args.samples is not None and args.samples < 1:

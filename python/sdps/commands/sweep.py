@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from sdps.commands.montecarlo import add_run_options, output_dir
+from sdps.commands.montecarlo import add_run_options, output_dir, resume_command
 from sdps.dispersion import format_summary
 
 
@@ -18,6 +18,16 @@ def register(sub) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    from sdps.montecarlo import OutputWriteError
+
+    try:
+        return run(args)
+    except OutputWriteError as exc:
+        exc.command = resume_command("sweep", args, *[w for s in args.sets for w in ("--set", s)])
+        raise
+
+
+def run(args: argparse.Namespace) -> int:
     import sdps
     from sdps.montecarlo import parse_set
 
