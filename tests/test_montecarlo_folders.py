@@ -183,7 +183,10 @@ def test_a_second_run_in_a_folder_in_use_is_refused_and_a_killed_run_leaves_no_l
     out = tmp_path / "busy"
     args = ["montecarlo", str(case), "-n", "3000", "--chunk-size", "50", "--threads", "1", "-o", str(out),
             "--no-progress"]
-    proc = subprocess.Popen(SDPS + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # The same run, slowed down (0.2 s after each chunk) so that it is still running below.
+    slow = (f"import sdps, time; sdps.monte_carlo({str(case)!r}, samples=3000, chunk_size=50, threads=1, "
+            f"output={str(out)!r}, progress=lambda n, total: time.sleep(0.2))")
+    proc = subprocess.Popen([sys.executable, "-c", slow], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         wait_for_chunks(out, 2, proc)
         for extra in (["--resume"], ["--overwrite"], []):
