@@ -159,28 +159,30 @@ class _FolderLock:
 
     def __init__(self, outdir: Path):
         self.path = outdir / LOCK
-        self.fd: int | None = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        self.fd: int | None = fd
         try:
-            self._acquire()
+            self._acquire(fd)
         except BlockingIOError:
-            os.close(self.fd)
+            os.close(fd)
             self.fd = None
             raise FolderLockedError(
                 f"{outdir} is in use by another sdps run (it holds the lock {self.path}): wait for that run to "
                 f"finish, or use another output folder", path=str(self.path)) from None
 
-    def _acquire(self) -> None:
-        try:
-            import fcntl
-        except ImportError:  # pragma: no cover - Windows
+    @staticmethod
+    def _acquire(fd: int) -> None:
+        if sys.platform == "win32":  # pragma: no cover - Windows
             import msvcrt
 
             try:
-                msvcrt.locking(self.fd, msvcrt.LK_NBLCK, 1)
+                msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
             except OSError as exc:
                 raise BlockingIOError(str(exc)) from exc
-            return
-        fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        else:
+            import fcntl
+
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
 
     def release(self) -> None:
         if self.fd is not None:
@@ -283,6 +285,7 @@ class ChunkStore:
             if entry is None:
                 unrecorded.append(p)
                 continue
+            why: str | None
             try:
                 data = p.read_bytes()
             except OSError as exc:
