@@ -54,7 +54,6 @@ def resume_command(command: str, args: argparse.Namespace, *extra: str) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
-    import sdps
     from sdps.montecarlo import OutputWriteError
 
     try:
