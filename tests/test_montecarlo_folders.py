@@ -331,3 +331,19 @@ def test_the_example_montecarlo_case_runs(tmp_path):
     # The nominal flight of the example is the ballistic validation vehicle's in a wind.
     flight = sdps.simulate(example)
     assert flight.summary["apogee_agl_m"] > 10_000
+
+
+def test_a_failed_write_in_a_sweep_names_the_sweep_to_resume(case, tmp_path, monkeypatch, capsys):
+    def write_file(path, data):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+
+    monkeypatch.setattr(ChunkStore, "_write_file", staticmethod(write_file))
+    out = tmp_path / "sw"
+    args = ["sweep", str(case), "--set", "aerodynamics.cd=0.3,0.6", "-o", str(out), "--no-progress"]
+    assert cli.main(args) == 3
+    err = capsys.readouterr().err
+    assert f"`sdps sweep {case} --set aerodynamics.cd=0.3,0.6 -o {out} --resume`" in err, err
+    # In Python: an OutputWriteError (an SdpsError) with the folder and the errno.
+    with pytest.raises(sdps.SdpsError, match="resume=True") as info:
+        sdps.monte_carlo(case, samples=10, output=tmp_path / "api")
+    assert info.value.errno == errno.ENOSPC and info.value.output == tmp_path / "api"
