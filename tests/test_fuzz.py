@@ -15,6 +15,7 @@ run: ``SDPS_FUZZ_EXAMPLES=5000 .venv/bin/python -m pytest tests/test_fuzz.py -q`
 
 from __future__ import annotations
 
+import collections
 import copy
 import math
 import os
@@ -31,7 +32,16 @@ import sdps  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
 CASES = sorted(p for p in EXAMPLES.glob("*.toml")) + sorted((EXAMPLES / "nasa").glob("*.toml"))
-EXAMPLE_COUNT = int(os.environ.get("SDPS_FUZZ_EXAMPLES", "60"))
+EXAMPLE_COUNT = int(os.environ.get("SDPS_FUZZ_EXAMPLES", "300"))
+#: Outcomes of the fuzzed cases, printed after a long run.
+OUTCOMES: collections.Counter = collections.Counter()
+
+
+@pytest.fixture(scope="module", autouse=True)
+def report_outcomes():
+    yield
+    if "SDPS_FUZZ_EXAMPLES" in os.environ:
+        print(f"\nfuzzed cases by outcome: {dict(OUTCOMES)}")
 
 
 def load(path: Path) -> dict:
@@ -119,8 +129,11 @@ def test_any_mutated_case_is_refused_by_key_or_flies_to_finite_numbers(case):
         # Rejected input names what is wrong in one line.
         assert "\n" not in str(exc), str(exc)
         assert str(exc).strip(), "an empty message"
+        OUTCOMES["rejected (InputError)"] += 1
         return
-    except sdps.SdpsError:
+    except sdps.SdpsError as exc:
+        OUTCOMES[f"rejected ({type(exc).__name__})"] += 1
         return  # a file or simulation error, named by its type
+    OUTCOMES["failed flight (end reason says why)" if flight.failed else "flown"] += 1
     if not flight.failed:
         assert finite_numbers(flight.summary), flight.summary

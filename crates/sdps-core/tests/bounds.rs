@@ -68,9 +68,19 @@ fn absurd_values_are_refused_with_the_key_and_the_limit() {
         e.starts_with("recovery.parachutes[0].cy = 50: expected a number from -1 to 1"),
         "{e}"
     );
-    let e = error_of(vv, "integrator = \"dopri45\"", "integrator = \"euler\"\nstep_s = 1e-6");
+}
+
+#[test]
+fn a_flight_that_cannot_end_in_a_million_steps_is_stopped_and_says_why() {
+    // Found by the fuzzer: a maximum step of 1e-10 s asks for 3e11 steps of a 30 s flight.
+    let text = std::fs::read_to_string(examples().join("nasa/atmos_05_sphere_round_earth.toml")).unwrap();
+    let text = text.replace("max_step_s = 0.1", "max_step_s = 1e-10");
+    let case = Case::from_toml_str(&text, &examples()).unwrap();
+    let flight = sdps_core::flight::FlightSetup::from_case(&case).unwrap().run(false);
+    let why = &flight.summary.end_reason;
     assert!(
-        e.starts_with("simulation.step_s = 1e-6: expected at least 3.6e-4 s"),
-        "{e}"
+        why.starts_with("failed: the flight took 1000000 integrator steps"),
+        "{why}"
     );
+    assert_eq!(flight.summary.steps, 1_000_000);
 }

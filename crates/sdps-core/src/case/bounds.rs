@@ -26,11 +26,11 @@ pub const MAX_INITIAL_RATE_DEG_S: f64 = 36_000.0;
 /// Largest canopy side-force coefficient (on the canopy area): gliding canopies
 /// reach about 0.5; above 1 the descent's stiff side force asks for millions of steps.
 pub const MAX_CANOPY_CY: f64 = 1.0;
-/// Most rows of a recorded history (max_time_s / output_step_s): 2 million
-/// rows of 52 columns are 0.8 GB.
-pub const MAX_HISTORY_ROWS: f64 = 2.0e6;
-/// Most steps of a fixed-step integrator (max_time_s / step_s).
-pub const MAX_FIXED_STEPS: f64 = 1.0e7;
+/// Most rows a recorded history could ask for (max_time_s / output_step_s),
+/// checked before the flight. The flight itself stops recording at
+/// `flight::runner`'s limit of 2 million rows (0.8 GB of 52 columns); this
+/// looser bound lets a fine output step through for a flight that ends early.
+pub const MAX_HISTORY_ROWS: f64 = 1.0e7;
 
 /// Checks `0 < value <= limit`, naming the key and the limit (a value that is
 /// not positive gets the usual "a finite number > 0").

@@ -437,19 +437,6 @@ impl Case {
                 ),
             ));
         }
-        if s.integrator != crate::integrate::IntegratorKind::Dopri45
-            && s.max_time_s / s.step_s > bounds::MAX_FIXED_STEPS
-        {
-            return Err(SdpsError::invalid(
-                "simulation.step_s",
-                crate::error::compact_number(s.step_s),
-                format!(
-                    "at least {:e} s: max_time_s / step_s is at most {:e} steps of a fixed-step integrator",
-                    s.max_time_s / bounds::MAX_FIXED_STEPS,
-                    bounds::MAX_FIXED_STEPS
-                ),
-            ));
-        }
         require_non_negative("simulation.suppress_aero_angles_s", s.suppress_aero_angles_s)?;
         require_non_negative("simulation.suppress_wind_s", s.suppress_wind_s)?;
         Ok(())

@@ -33,9 +33,13 @@ const EVENT_TOL_S: f64 = 1e-6;
 /// back (a vehicle at rest moves by round-off only), m.
 const RAIL_MOVED_M: f64 = 1e-3;
 
-/// Most integrator steps of one flight: a sounding-rocket flight takes a few
-/// thousand; ten million keep a stiff or pathological case to seconds, not hours.
-const MAX_STEPS: u64 = 10_000_000;
+/// Most integrator steps of one flight: an adaptive flight takes a few
+/// thousand, the finest fixed-step study of docs/validation (Euler at 0.2 ms)
+/// 665,000; a million keep a stiff or pathological case to seconds, not hours.
+const MAX_STEPS: u64 = 1_000_000;
+
+/// Most rows of a recorded history: 2 million rows of 52 columns are 0.8 GB.
+const MAX_HISTORY_ROWS: usize = 2_000_000;
 
 /// A speed no sounding rocket reaches, m/s (four times the Earth's escape
 /// speed): beyond it the integration has diverged.
@@ -481,6 +485,13 @@ impl<'a> Runner<'a> {
             }
             if let Some(why) = self.diverged(t_prev, t, &y, &integ) {
                 break EndReason::Failed(why);
+            }
+            if self.history.len() >= MAX_HISTORY_ROWS {
+                break EndReason::Failed(format!(
+                    "the history reached {MAX_HISTORY_ROWS} rows at t = {t:.3} s: raise simulation.output_step_s \
+                     (now {} s)",
+                    setup.output_step_s
+                ));
             }
             if integ.accepted_steps() >= MAX_STEPS {
                 break EndReason::Failed(format!(
