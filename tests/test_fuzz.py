@@ -96,7 +96,7 @@ def mutated_case(draw):
         if kind == "scale" and isinstance(value, (int, float)) and not isinstance(value, bool):
             set_at(case, path, value * draw(st.sampled_from(FACTORS)))
         elif kind == "special":
-            set_at(case, path, draw(st.sampled_from(SPECIALS)))
+            set_at(case, path, copy.deepcopy(draw(st.sampled_from(SPECIALS))))
         elif kind == "delete" and len(path) > 1:
             delete_at(case, path)
         else:

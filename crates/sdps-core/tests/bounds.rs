@@ -84,3 +84,26 @@ fn a_flight_that_cannot_end_in_a_million_steps_is_stopped_and_says_why() {
     );
     assert_eq!(flight.summary.steps, 1_000_000);
 }
+
+#[test]
+fn extra_array_elements_and_a_duplicated_table_are_one_line_errors() {
+    let e = error_of(
+        "nasa/atmos_02_tumbling_brick.toml",
+        "inertia_kg_m2 = [",
+        "inertia_kg_m2 = [9.0, ",
+    );
+    assert_eq!(e, "vehicle.mass.inertia_kg_m2: 4 elements given, the key takes 3");
+    let e = error_of(
+        "validation-vehicle.toml",
+        "[simulation]",
+        "[launch]\nlatitude_deg = 1.0\n[simulation]",
+    );
+    assert!(!e.contains('\n'), "{e}");
+    assert!(e.contains("duplicate key `launch`"), "{e}");
+    let e = error_of(
+        "validation-vehicle.toml",
+        "[motor]",
+        "[motor]\nmisalignment_deg = [0.1, 0.2, 0.3]",
+    );
+    assert_eq!(e, "motor.misalignment_deg: 3 elements given, the key takes 2");
+}

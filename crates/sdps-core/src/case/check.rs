@@ -255,7 +255,14 @@ impl Case {
         if let Some(g) = &a.geometry {
             g.validate("aerodynamics.geometry")?;
         }
-        require_finite("aerodynamics.estimate_altitude_m", a.estimate_altitude_m)?;
+        // The Reynolds number of the estimate comes from the air at this altitude.
+        require_in_range(
+            "aerodynamics.estimate_altitude_m",
+            a.estimate_altitude_m,
+            -5000.0,
+            100_000.0,
+            "m",
+        )?;
         if let Some(cd) = a.cd {
             require_in_range("aerodynamics.cd", cd, 0.0, 100.0, "")?;
         }

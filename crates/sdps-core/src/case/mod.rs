@@ -540,10 +540,15 @@ impl Case {
             config_error(&path, inner.message(), line)
         })?;
         case.base_dir = base_dir.to_path_buf();
+        let raw: toml::Value = toml::from_str(text).map_err(|e| config_error("", e.message(), None))?;
+        check_array_lengths(&case, &serde_json::to_value(&raw).unwrap_or_default())?;
         Ok(case)
     }
 
     /// Parses JSON text (how the Python API passes a dict) without checking its values.
+    ///
+    /// Like [`Case::parse_toml_str`], it refuses an array with more elements
+    /// than its key takes (serde would drop the extra ones without a word).
     pub fn parse_json_str(text: &str, base_dir: &Path) -> SdpsResult<Case> {
         let mut de = serde_json::Deserializer::from_str(text);
         let mut case: Case = serde_path_to_error::deserialize(&mut de).map_err(|e| {
@@ -555,6 +560,8 @@ impl Case {
             config_error(&path, &msg, None)
         })?;
         case.base_dir = base_dir.to_path_buf();
+        let raw: serde_json::Value = serde_json::from_str(text).unwrap_or_default();
+        check_array_lengths(&case, &raw)?;
         Ok(case)
     }
 
@@ -575,9 +582,52 @@ impl Case {
     }
 }
 
+/// Refuses arrays of the case text that have more elements than the parsed
+/// case kept: a fixed-length key (`inertia_kg_m2 = [a, b, c, d]`) would
+/// otherwise drop the extra ones silently.
+fn check_array_lengths(case: &Case, raw: &serde_json::Value) -> SdpsResult<()> {
+    let parsed = serde_json::to_value(case).unwrap_or_default();
+    walk_arrays("", raw, &parsed)
+}
+
+fn walk_arrays(path: &str, raw: &serde_json::Value, parsed: &serde_json::Value) -> SdpsResult<()> {
+    use serde_json::Value;
+    match (raw, parsed) {
+        (Value::Object(r), Value::Object(p)) => {
+            for (k, rv) in r {
+                if let Some(pv) = p.get(k) {
+                    let key = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    walk_arrays(&key, rv, pv)?;
+                }
+            }
+            Ok(())
+        }
+        (Value::Array(r), Value::Array(p)) => {
+            if r.len() > p.len() {
+                return Err(SdpsError::Config(format!(
+                    "{path}: {} elements given, the key takes {}",
+                    r.len(),
+                    p.len()
+                )));
+            }
+            for (i, (rv, pv)) in r.iter().zip(p).enumerate() {
+                walk_arrays(&format!("{path}[{i}]"), rv, pv)?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
 /// One-line message for a deserialisation error: the full key path, then the reason.
 fn config_error(path: &str, message: &str, line: Option<usize>) -> SdpsError {
-    let message = message.trim();
+    // One line: the TOML parser's messages may span several.
+    let one_line = message.trim().lines().map(str::trim).collect::<Vec<_>>().join(": ");
+    let message = one_line.as_str();
     let mut key = if path == "." { String::new() } else { path.to_string() };
     let mut reason = message.to_string();
     // serde reports a missing or unknown key at its parent; name the key itself.
