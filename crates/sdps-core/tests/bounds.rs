@@ -50,8 +50,8 @@ fn absurd_values_are_refused_with_the_key_and_the_limit() {
         ),
         (
             nasa,
-            "velocity_ned_m_s = [",
-            "velocity_ned_m_s = [1e300, ",
+            "velocity_ned_m_s = [0.0,",
+            "velocity_ned_m_s = [1e300,",
             "initial.velocity_ned_m_s[0] = 1e300: expected a number from -10000 to 10000 m/s",
         ),
     ] {
