@@ -107,3 +107,31 @@ fn extra_array_elements_and_a_duplicated_table_are_one_line_errors() {
     );
     assert_eq!(e, "motor.misalignment_deg: 3 elements given, the key takes 2");
 }
+
+#[test]
+fn a_designation_missing_from_the_curve_file_is_named_by_its_case_key() {
+    let dir = std::env::temp_dir().join(format!("sdps-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let eng = dir.join("two.eng");
+    std::fs::write(
+        &eng,
+        "A1 18 70 3-5 0.01 0.02 Test\n0.1 5\n0.5 0\nB2 24 95 P 0.02 0.04 Test\n0 0\n0.2 10\n1.0 0\n",
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(examples().join("validation-vehicle-geometry.toml")).unwrap();
+    let start = text.find("[motor]").unwrap();
+    let end = text[start..].find("\n[simulation]").unwrap() + start;
+    let motor = format!(
+        "[motor]\nkind = \"curve\"\nfile = \"{}\"\ndesignation = \"C3\"\npropellant_cg_station_m = 2.5\n",
+        eng.display()
+    );
+    let case = Case::from_toml_str(&format!("{}{}{}", &text[..start], motor, &text[end..]), &examples()).unwrap();
+    let e = sdps_core::flight::FlightSetup::from_case(&case)
+        .err()
+        .expect("an error")
+        .to_string();
+    assert!(
+        e.starts_with("motor.designation = C3: expected one of the motors in the file"),
+        "{e}"
+    );
+}

@@ -322,7 +322,15 @@ pub fn motor(case: &Case) -> SdpsResult<Option<Motor>> {
             let curves = crate::propulsion::curve::load_file(&path)?;
             match &m.designation {
                 Some(name) => crate::propulsion::curve::select(&curves, name)
-                    .map_err(|e| SdpsError::Config(format!("motor.designation: {e}")))?
+                    .map_err(|e| match e {
+                        // The curve module names its own argument; the case's key is this one.
+                        SdpsError::InvalidValue { value, expected, .. } => SdpsError::InvalidValue {
+                            field: "motor.designation".into(),
+                            value,
+                            expected,
+                        },
+                        other => SdpsError::Config(format!("motor.designation: {other}")),
+                    })?
                     .clone(),
                 None => curves
                     .into_iter()
