@@ -934,3 +934,33 @@ fn exit_mach_table_matches_the_exact_inversion() {
         }
     }
 }
+
+/// A long .rse (60,000 points, as a logged static fire exported by a tool)
+/// keeps every point and still names the right line of a bad point: the line
+/// numbers are counted once through the file, not from its start at every tag.
+#[test]
+fn rse_of_sixty_thousand_points_parses_with_its_line_numbers() {
+    let n = 60_000;
+    let mut text = String::from(
+        "<engine-database>\n<engine code=\"L1\" dia=\"75\" len=\"500\" initWt=\"3000\" propWt=\"1500\">\n<data>\n",
+    );
+    for i in 0..n {
+        let t = (i + 1) as f64 * 1e-4;
+        text.push_str(&format!("<eng-data t=\"{t}\" f=\"{}\"/>\n", 1000.0 + (i % 7) as f64));
+    }
+    text.push_str("</data>\n</engine>\n</engine-database>\n");
+    let start = std::time::Instant::now();
+    let c = curve::parse_rse(&text, "long.rse").unwrap().remove(0);
+    println!("parsed {n} points in {:?}", start.elapsed());
+    assert_eq!(c.points().len(), n + 1); // the curve starts at (0, 0)
+                                         // A bad value in the last point is on line n + 3.
+    let bad = text.replacen(
+        &format!("f=\"{}\"/>\n</data>", 1000.0 + ((n - 1) % 7) as f64),
+        "f=\"x\"/>\n</data>",
+        1,
+    );
+    match curve::parse_rse(&bad, "long.rse").unwrap_err() {
+        SdpsError::File { line, .. } => assert_eq!(line, Some(n + 3)),
+        e => panic!("{e}"),
+    }
+}

@@ -537,14 +537,20 @@ fn parse_attributes(s: &str) -> Result<Vec<(String, String)>, String> {
 
 /// Parses a RockSim `.rse` file; returns every `<engine>` in it.
 pub fn parse_rse(text: &str, source: &str) -> SdpsResult<Vec<ThrustCurve>> {
-    let line_of = |pos: usize| text[..pos].bytes().filter(|&c| c == b'\n').count() + 1;
     let mut out = Vec::new();
     let mut cur: Option<Pending> = None;
     let mut pos = 0;
+    // Line numbers counted incrementally (tags come in order): counting from
+    // the file's start at every tag made a 60,000-point file quadratic.
+    let (mut counted_to, mut line) = (0usize, 1usize);
     while let Some(off) = text[pos..].find('<') {
         let start = pos + off;
         let rest = &text[start..];
-        let line = line_of(start);
+        line += text.as_bytes()[counted_to..start]
+            .iter()
+            .filter(|&&c| c == b'\n')
+            .count();
+        counted_to = start;
         let skip_to = |end_pat: &str| -> SdpsResult<usize> {
             rest.find(end_pat).map(|e| start + e + end_pat.len()).ok_or_else(|| {
                 SdpsError::file(
