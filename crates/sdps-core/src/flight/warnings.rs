@@ -5,7 +5,7 @@
 //! | code | when | why |
 //! |---|---|---|
 //! | `low_rail_exit_speed` | rail exit below 15 m/s | too slow for the fins to hold the vehicle against a crosswind; 15 m/s is the usual minimum, 30 m/s in wind |
-//! | `low_static_margin` | below 1 calibre at rail exit | marginal stability (the CP too close to the CG) |
+//! | `low_static_margin` | below 1 calibre at rail exit, or later in the powered ascent | marginal stability (the CP too close to the CG) |
 //! | `high_static_margin` | above 6 calibres at rail exit | overstable: it weathercocks into the wind |
 //! | `high_angle_of_attack` | above 10 deg in powered flight | the aerodynamics of most tables and estimates assume small angles there; a sign of weathercocking or instability |
 //! | `tumbling` | above 90 deg before apogee | the vehicle flew tail first |
@@ -110,6 +110,25 @@ pub fn flight_warnings(s: &Summary, tracked: &Tracked) -> Vec<FlightWarning> {
                      (it weathercocks into the wind)"
                 ),
                 t,
+            ));
+        }
+    }
+    // The margin falls as the CG moves or the Mach number changes: warn when it
+    // drops below the limit later in the powered ascent too.
+    let warned_at_exit = out.iter().any(|w| w.code == "low_static_margin");
+    if let Some(m) = s.static_margin_min_powered_cal {
+        if !warned_at_exit && m < MIN_STATIC_MARGIN_CAL {
+            out.push(warning(
+                "low_static_margin",
+                format!(
+                    "{} during the powered ascent: static margin down to {m:.2} cal",
+                    if m < 0.0 {
+                        "statically unstable"
+                    } else {
+                        "marginally stable"
+                    }
+                ),
+                None,
             ));
         }
     }
