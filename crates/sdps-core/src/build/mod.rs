@@ -125,36 +125,29 @@ fn case_warnings(case: &Case, motor: Option<&Motor>, aero: &crate::flight::AeroS
             ),
         );
     }
-    let unused: &[(&str, bool)] = match m.kind {
-        MotorKind::ConstantThrust => &[("file", m.file.is_some()), ("designation", m.designation.is_some())],
-        MotorKind::Curve => &[
-            ("thrust_n", m.thrust_n.is_some()),
-            ("burn_time_s", m.burn_time_s.is_some()),
-        ],
+    // The keys each kind ignores (a hybrid refuses them in its checks).
+    let unused: &[&str] = match m.kind {
+        MotorKind::ConstantThrust => &["file", "designation"],
+        MotorKind::Curve => &["thrust_n", "burn_time_s"],
         MotorKind::None => &[
-            ("thrust_n", m.thrust_n.is_some()),
-            ("burn_time_s", m.burn_time_s.is_some()),
-            ("file", m.file.is_some()),
-            ("designation", m.designation.is_some()),
-            ("propellant_mass_kg", m.propellant_mass_kg.is_some()),
-            ("oxidizer_mass_kg", m.oxidizer_mass_kg.is_some()),
-            ("fuel_mass_kg", m.fuel_mass_kg.is_some()),
+            "thrust_n",
+            "burn_time_s",
+            "file",
+            "designation",
+            "propellant_mass_kg",
+            "oxidizer_mass_kg",
+            "fuel_mass_kg",
         ],
         MotorKind::Hybrid => &[],
     };
-    let kind = match m.kind {
-        MotorKind::None => "none",
-        MotorKind::ConstantThrust => "constant_thrust",
-        MotorKind::Curve => "curve",
-        MotorKind::Hybrid => "hybrid",
-    };
-    for (key, given) in unused {
-        if *given {
-            warn(
-                "unused_key",
-                format!("motor.{key}: not used by kind = \"{kind}\" (ignored)"),
-            );
-        }
+    let kind = m.kind.name();
+    let given = m.given_curve_keys();
+    let unused = given.iter().filter(|(key, set)| *set && unused.contains(key));
+    for (key, _) in unused {
+        warn(
+            "unused_key",
+            format!("motor.{key}: not used by kind = \"{kind}\" (ignored)"),
+        );
     }
     out
 }

@@ -158,16 +158,7 @@ pub fn hybrid_motor(case: &Case) -> SdpsResult<HybridMotor> {
 
 /// Checks the hybrid sections of `[motor]`; every error names the key path.
 pub fn validate_hybrid(m: &MotorConfig) -> SdpsResult<()> {
-    for (key, given) in [
-        ("thrust_n", m.thrust_n.is_some()),
-        ("burn_time_s", m.burn_time_s.is_some()),
-        ("file", m.file.is_some()),
-        ("designation", m.designation.is_some()),
-        ("propellant_mass_kg", m.propellant_mass_kg.is_some()),
-        ("oxidizer_mass_kg", m.oxidizer_mass_kg.is_some()),
-        ("fuel_mass_kg", m.fuel_mass_kg.is_some()),
-        ("propellant_cg_station_m", m.propellant_cg_station_m.is_some()),
-    ] {
+    for (key, given) in m.given_curve_keys() {
         if given {
             return Err(SdpsError::Config(format!(
                 "motor.{key}: not used by kind = \"hybrid\" (the tank and the grain define the propellant, \

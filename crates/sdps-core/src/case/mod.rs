@@ -398,6 +398,35 @@ pub struct MotorConfig {
     pub c_star_efficiency: Option<f64>,
 }
 
+impl MotorKind {
+    /// The name written in the case file.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotorKind::None => "none",
+            MotorKind::ConstantThrust => "constant_thrust",
+            MotorKind::Curve => "curve",
+            MotorKind::Hybrid => "hybrid",
+        }
+    }
+}
+
+impl MotorConfig {
+    /// The keys of a thrust-curve or constant-thrust motor's propellant and
+    /// thrust, with whether each is given (for the checks of which kind uses which).
+    pub fn given_curve_keys(&self) -> [(&'static str, bool); 8] {
+        [
+            ("thrust_n", self.thrust_n.is_some()),
+            ("burn_time_s", self.burn_time_s.is_some()),
+            ("file", self.file.is_some()),
+            ("designation", self.designation.is_some()),
+            ("propellant_mass_kg", self.propellant_mass_kg.is_some()),
+            ("oxidizer_mass_kg", self.oxidizer_mass_kg.is_some()),
+            ("fuel_mass_kg", self.fuel_mass_kg.is_some()),
+            ("propellant_cg_station_m", self.propellant_cg_station_m.is_some()),
+        ]
+    }
+}
+
 /// Recovery devices.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
