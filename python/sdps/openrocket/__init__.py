@@ -1,0 +1,134 @@
+"""OpenRocket designs (``.ork``) as sdps cases.
+
+:func:`import_ork` reads a design and one of its stored simulations and
+returns the case as a dict (what :func:`sdps.simulate` and ``sdps run`` fly)
+with the notes of the conversion: every component or setting that sdps cannot
+fly yet is named there, never dropped silently. :meth:`ImportedCase.to_toml`
+writes a readable case whose comments name the OpenRocket component each
+part came from.
+
+The mapping (components, positions, masses and overrides) is in
+:mod:`sdps.openrocket.components`; the launch conditions and the recovery
+events in :mod:`sdps.openrocket.conditions`; the motor database in
+:mod:`sdps.openrocket.motors`.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+from sdps.errors import FileFormatError
+from sdps.openrocket.components import Capabilities, Converter
+from sdps.openrocket.document import read_document
+from sdps.openrocket.tree import build_tree
+
+__all__ = ["import_ork", "ImportedCase", "capabilities"]
+
+
+@lru_cache(maxsize=1)
+def capabilities() -> Capabilities:
+    """Which newer component kinds the sdps core accepts, read from its case schema."""
+    from sdps import case_schema
+
+    text = json.dumps(case_schema())
+    return Capabilities(
+        elliptical_fins='"elliptical_fins"' in text, freeform_fins='"freeform_fins"' in text,
+        tube_fins='"tube_fins"' in text, launch_lug='"launch_lug"' in text, rail_button='"rail_button"' in text,
+        fin_cant='"cant_deg"' in text, fin_fillet='"fillet_radius_m"' in text, cd_override='"cd_override"' in text)
+
+
+@dataclass
+class ImportedCase:
+    """A design converted into an sdps case."""
+
+    case: dict
+    #: The OpenRocket component each of ``case["vehicle"]["components"]`` came from.
+    sources: list[str]
+    #: What the conversion could not map exactly (each names the component or setting).
+    notes: list[str] = field(default_factory=list)
+    design: str = ""
+    simulation: str = ""
+    motor: str = ""
+
+    def to_toml(self) -> str:
+        from sdps.openrocket.case_toml import case_to_toml
+
+        return case_to_toml(self)
+
+
+def import_ork(path: str | Path, simulation: int | str | None = None, motor: str | Path | None = None,
+               stage: int = 0) -> ImportedCase:
+    """Converts an OpenRocket design into an sdps case.
+
+    ``simulation``: the stored simulation whose launch conditions and motor configuration to take (1-based
+    number or name; default: the first one that flies the default motor configuration, else the first).
+    ``motor``: a thrust-curve file (.eng, .rse or CSV) that supplies or replaces the design's motor.
+    ``stage``: which stage to fly (0, the first, is the sustainer of a multi-stage design: sdps flies one
+    body until staging lands; the others are named in the notes).
+    """
+    from sdps.openrocket import conditions
+
+    path = Path(path)
+    root = read_document(path)
+    rocket = root.find("rocket")
+    stages = build_tree(rocket)
+    conv = Converter()
+    notes = conv.out.notes
+    if len(stages) > 1:
+        others = ", ".join(s.name for i, s in enumerate(stages) if i != stage)
+        notes.append(f"{len(stages)} stages: only {stages[stage].name!r} is flown (staging is not in sdps yet); "
+                     f"left out: {others}")
+    for child in stages[stage].children:
+        conv.convert(child)
+    imported = conv.out
+    sim = conditions.select_simulation(root, simulation, notes)
+    case: dict = {"name": (rocket.findtext("name") or path.stem) + (f" ({sim.name})" if sim is not None else "")}
+    case.update(conditions.launch_and_environment(sim, notes))
+    body = [c for c in imported.components if c["name"] in imported.outer_body]
+    if not body:
+        raise FileFormatError(f"{path}: stage {stages[stage].name!r} has no nose cone, body tube or transition")
+    ref_d = max(max(c.get("outer_diameter_m", 0.0), c.get("fore_diameter_m", 0.0), c.get("aft_diameter_m", 0.0))
+                for c in body)
+    length = max(c["position_m"] + c.get("length_m", 0.0) for c in body)
+    case["vehicle"] = {"reference_diameter_m": ref_d, "length_m": length, "components": imported.components}
+    motor_part = conditions.motor_section(root, imported.motor_mounts, sim, motor, notes)
+    if motor_part is not None:
+        case["motor"], casing = motor_part
+        if casing is not None:
+            imported.components.append(casing)
+            imported.sources.append("motor hardware (the loaded motor less its propellant)")
+    recovery = conditions.recovery_section(imported.parachutes, case.get("motor"), notes)
+    motor_label = case["motor"].pop("_label", "") if "motor" in case else ""
+    if "motor" in case:
+        case["motor"].pop("_ejection_s", None)
+    if recovery:
+        case["recovery"] = {"parachutes": recovery}
+    case["simulation"] = conditions.simulation_section(sim)
+    _apply_cg_overrides(case, imported)
+    return ImportedCase(case, imported.sources, notes, design=str(path), simulation=sim.name if sim else "",
+                        motor=motor_label)
+
+
+def _apply_cg_overrides(case: dict, imported) -> None:
+    """OpenRocket's CG override: the mass of the overridden components acts at the given station. The
+    shapes stay (for the aerodynamics) without mass; a point mass carries theirs at the CG."""
+    if not imported.cg_overrides:
+        return
+    from sdps import vehicle
+
+    comps = imported.components
+    report = vehicle.budget({**case, "motor": {"kind": "none"}, "recovery": {}})
+    masses = {r["name"]: r["mass_kg"] for r in report["components"]}
+    for start, end, station, node in reversed(imported.cg_overrides):
+        total = sum(masses.get(c["name"], 0.0) for c in comps[start:end])
+        for c in comps[start:end]:
+            for k in ("density_kg_m3", "material", "mass_kg"):
+                c.pop(k, None)
+            c["mass_kg"] = 0.0
+        if total > 0:
+            comps.insert(end, {"name": comps[start]["name"] + "_cg", "shape": "point_mass", "position_m": station,
+                               "mass_kg": total})
+            imported.sources.insert(end, f"{node.path} (its mass at the overridden CG)")

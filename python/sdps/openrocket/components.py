@@ -1,0 +1,612 @@
+"""OpenRocket components as sdps ``[[vehicle.components]]``.
+
+Each placed OpenRocket component becomes one or more sdps components (a nose
+cone and its shoulder, a parachute's packed mass ...), each carrying the path of
+the OpenRocket component it came from (written as a comment in the case). The
+mass comes from the shape and the material's bulk density as OpenRocket computes
+it; surface (kg/m^2) and line (kg/m) materials, used by recovery devices and
+cords, are turned into a mass here. Mass and CG overrides are applied as
+OpenRocket applies them (``ComponentAssembly`` and ``RocketComponent.getMass``:
+an override of the subcomponents replaces the mass of the whole subtree).
+
+What sdps cannot fly yet is reported by name in the notes (e.g. a second
+stage, pods, a cluster), never dropped silently.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+
+from sdps.openrocket.tree import AUTO, Placed, radius
+from sdps.openrocket.xmlvalues import Auto, Filled, flag, material_density, number, required, text
+
+#: OpenRocket's finishes (``ExternalComponent.Finish``) as sdps finishes.
+FINISHES = {"rough": "rough", "unfinished": "unfinished", "normal": "regular_paint", "smooth": "smooth_paint",
+            "finishpolished": "polished", "polished": "polished", "mirror": "mirror"}
+#: OpenRocket's default parachute drag coefficient ("auto" CD, ``Parachute.DEFAULT_CD``).
+PARACHUTE_DEFAULT_CD = 0.8
+
+
+@dataclass
+class Imported:
+    """The sdps components of a design and what the conversion had to say."""
+
+    components: list[dict] = field(default_factory=list)
+    #: The OpenRocket path of each component (same order), for the case's comments.
+    sources: list[str] = field(default_factory=list)
+    parachutes: list[dict] = field(default_factory=list)
+    motor_mounts: list[Placed] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    #: Names of the components that form the outer body (nose cones, body tubes, transitions).
+    outer_body: list[str] = field(default_factory=list)
+    #: (first, end) component indices whose mass OpenRocket puts at a station: (first, end, station, node).
+    cg_overrides: list = field(default_factory=list)
+
+
+class _Names:
+    """Unique snake-case component names."""
+
+    def __init__(self) -> None:
+        self.seen: dict[str, int] = {}
+
+    def __call__(self, name: str) -> str:
+        base = re.sub(r"[^0-9a-z]+", "_", name.lower()).strip("_") or "component"
+        n = self.seen.get(base, 0) + 1
+        self.seen[base] = n
+        return base if n == 1 else f"{base}_{n}"
+
+
+def _fill(el, where: str, mass_override: float | None) -> dict:
+    """The fill keys: an override mass, or the bulk density of the material."""
+    if mass_override is not None:
+        return {"mass_kg": mass_override}
+    m = material_density(el)
+    if m is None:
+        raise_missing = f"{where}: no <material> and no mass override"
+        from sdps.errors import FileFormatError
+
+        raise FileFormatError(raise_missing)
+    kind, density, name = m
+    return {"density_kg_m3": density}
+
+
+def _finish(el) -> dict:
+    f = text(el, "finish")
+    return {"finish": FINISHES[f]} if f in FINISHES else {}
+
+
+def _inner_radius(node: Placed | None) -> float | None:
+    """The inside radius of a tube-like parent, m (an automatic radius resolved through its parents)."""
+    if node is None:
+        return None
+    el, where = node.element, node.path
+    r = _outer_radius(node)
+    if r is None or node.tag not in ("bodytube", "innertube", "tubecoupler", "engineblock", "launchlug"):
+        return None
+    t = number(el, "thickness", 0.0, where)
+    return max(r - (0.0 if isinstance(t, Auto) else t), 0.0)
+
+
+def _outer_radius(node: Placed | None) -> float | None:
+    """The outside radius of a body or tube component, m; OpenRocket's automatic radius of an inner
+    tube or coupler is its parent's inside radius."""
+    if node is None:
+        return None
+    el, where = node.element, node.path
+    if node.tag == "bodytube":
+        return radius(el, "radius", where)
+    if node.tag in ("innertube", "tubecoupler", "engineblock"):
+        return radius(el, "outerradius", where, _inner_radius(node.parent))
+    if node.tag in ("nosecone", "transition"):
+        return radius(el, "aftradius", where)
+    return None
+
+
+def _radial_offsets(el, where: str) -> dict:
+    """Off-axis placement of an inner component (radial position and direction)."""
+    r = number(el, "radialposition", 0.0, where)
+    if isinstance(r, Auto) or not r:
+        return {}
+    phi = math.radians(float(number(el, "radialdirection", 0.0, where) or 0.0))
+    return {"offset_y_m": r * math.cos(phi), "offset_z_m": r * math.sin(phi)}
+
+
+class Converter:
+    """Turns the placed components of one stage into sdps components."""
+
+    def __init__(self) -> None:
+        self.out = Imported()
+        self.names = _Names()
+        # Masses that an ancestor's "override subcomponents" replaces: the subtree is massless.
+        self.massless_depth = 0
+
+    def add(self, node: Placed, component: dict, note: str = "") -> None:
+        component = {"name": self.names(component.pop("name", node.name)), **component}
+        if node.tag in ("nosecone", "bodytube", "transition") and not note:
+            self.out.outer_body.append(component["name"])
+        self.out.components.append(component)
+        self.out.sources.append(node.path + (f" ({note})" if note else ""))
+
+    # -- overrides ---------------------------------------------------------------------------------
+    def _mass_override(self, node: Placed) -> tuple[float | None, bool]:
+        """(override mass, whether it covers the subcomponents) of a component."""
+        el = node.element
+        m = number(el, "overridemass", None, node.path)
+        if m is None or isinstance(m, Auto):
+            return None, False
+        return m, flag(el, "overridesubcomponentsmass")
+
+    def convert(self, node: Placed) -> None:
+        override, covers_children = self._mass_override(node)
+        if self.massless_depth:
+            override = 0.0
+        handler = getattr(self, f"_{node.tag}", None)
+        if handler is None:
+            self.out.notes.append(f"{node.path}: OpenRocket component <{node.tag}> is not flown by sdps "
+                                  "(its mass and drag are left out)")
+        else:
+            start = len(self.out.components)
+            handler(node, override)
+            cg = number(node.element, "overridecg", None, node.path)
+            if cg is not None and not isinstance(cg, Auto) and len(self.out.components) > start:
+                self._move_mass_to_cg(node, start, node.x_m + cg)
+            cd = number(node.element, "overridecd", None, node.path)
+            if cd is not None and not isinstance(cd, Auto):
+                self.out.notes.append(f"{node.path}: override CD {cd:g}: "
+                                      "applied as cd_override" if self._has_cd_override() else
+                                      f"{node.path}: override CD {cd:g} not applied (sdps has no per-component "
+                                      "drag override yet)")
+                if self._has_cd_override():
+                    for comp in self.out.components[start:]:
+                        comp["cd_override"] = cd
+        if covers_children:
+            self.massless_depth += 1
+        for child in node.children:
+            self.convert(child)
+        if covers_children:
+            self.massless_depth -= 1
+
+    @staticmethod
+    def _has_cd_override() -> bool:
+        from sdps.openrocket import capabilities
+
+        return capabilities().cd_override
+
+    def _move_mass_to_cg(self, node: Placed, start: int, cg_station_m: float) -> None:
+        """OpenRocket's CG override: the component's mass acts at the given station. Recorded here
+        and applied once the masses are known (see :func:`sdps.openrocket.apply_cg_overrides`)."""
+        self.out.cg_overrides.append((start, len(self.out.components), cg_station_m, node))
+
+    # -- body components ---------------------------------------------------------------------------
+    def _nosecone(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        r = required(el, "aftradius", where)
+        shape = text(el, "shape", "ogive")
+        param = number(el, "shapeparameter", None, where)
+        comp: dict = {"name": node.name, "position_m": node.x_m, "length_m": node.length_m,
+                      "outer_diameter_m": 2 * r}
+        if shape == "ogive":
+            comp["shape"] = "tangent_ogive"
+            if param is not None and abs(param - 1.0) > 1e-9:
+                self.out.notes.append(f"{where}: secant ogive (shape parameter {param:g}) flown as a tangent ogive")
+        elif shape == "conical":
+            comp["shape"] = "conical"
+        elif shape == "ellipsoid":
+            comp["shape"] = "elliptical"
+        elif shape in ("power", "parabolic"):
+            comp["shape"] = "power_series" if shape == "power" else "parabolic"
+            if param is not None:
+                comp["shape_parameter"] = param
+        elif shape == "haack":
+            c = 0.0 if param is None else param
+            if abs(c) < 1e-9:
+                comp["shape"] = "von_karman"
+            elif abs(c - 1 / 3) < 1e-6:
+                comp["shape"] = "lv_haack"
+            else:
+                comp["shape"] = "von_karman"
+                self.out.notes.append(f"{where}: Haack series C = {c:g} flown as von Karman (C = 0)")
+        else:
+            comp["shape"] = "tangent_ogive"
+            self.out.notes.append(f"{where}: nose shape {shape!r} flown as a tangent ogive")
+        if flag(el, "isflipped"):
+            self.out.notes.append(f"{where}: a flipped nose cone (a tail cone) is not flown by sdps; taken as a nose")
+        t = number(el, "thickness", None, where)
+        filled = flag(el, "filled") or isinstance(t, Filled) or (t is not None and not isinstance(t, Auto) and t >= r)
+        if not filled and t is not None and not isinstance(t, Auto):
+            comp["wall_m"] = t
+        comp.update(_fill(el, where, override))
+        comp.update(_finish(el))
+        self.add(node, comp)
+        self._shoulder(node, "aft", node.aft_m, override)
+
+    def _shoulder(self, node: Placed, side: str, station: float, override: float | None) -> None:
+        el, where = node.element, node.path
+        length = number(el, f"{side}shoulderlength", 0.0, where)
+        r = number(el, f"{side}shoulderradius", 0.0, where)
+        if not length or not r or isinstance(length, Auto) or isinstance(r, Auto):
+            return
+        t = number(el, f"{side}shoulderthickness", 0.0, where)
+        x = station if side == "aft" else station - length
+        fill = {"mass_kg": 0.0} if override is not None else _fill(el, where, None)
+        comp = {"name": f"{node.name} {side} shoulder", "shape": "tube", "position_m": x, "length_m": length,
+                "outer_diameter_m": 2 * r}
+        if t and not isinstance(t, Auto) and t < r:
+            comp["wall_m"] = t
+        else:
+            comp["shape"] = "bulkhead"
+        self.add(node, {**comp, **fill}, f"{side} shoulder")
+        if flag(el, f"{side}shouldercapped") and t and not isinstance(t, Auto) and t < r:
+            cap_x = x + length - t if side == "aft" else x
+            self.add(node, {"name": f"{node.name} {side} shoulder cap", "shape": "bulkhead", "position_m": cap_x,
+                            "length_m": t, "outer_diameter_m": 2 * (r - t), **fill}, f"{side} shoulder cap")
+
+    def _bodytube(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        r = radius(el, "radius", where)
+        if r is None:
+            r = self._neighbour_radius(node)
+        comp = {"name": node.name, "shape": "tube", "position_m": node.x_m, "length_m": node.length_m,
+                "outer_diameter_m": 2 * r}
+        t = number(el, "thickness", 0.0, where)
+        if t and not isinstance(t, Auto) and t < r:
+            comp["wall_m"] = t
+        else:
+            comp["shape"] = "bulkhead"
+        comp.update(_fill(el, where, override))
+        comp.update(_finish(el))
+        self.add(node, comp)
+        if el.find("motormount") is not None:
+            self.out.motor_mounts.append(node)
+
+    def _neighbour_radius(self, node: Placed) -> float:
+        """An automatic body radius: the aft radius of the component before it."""
+        siblings = node.parent.children if node.parent is not None else []
+        i = siblings.index(node)
+        for prev in reversed(siblings[:i]):
+            r = _outer_radius(prev)
+            if r is not None:
+                return r
+        for nxt in siblings[i + 1:]:
+            r = _outer_radius(nxt)
+            if r is not None:
+                return r
+        from sdps.errors import FileFormatError
+
+        raise FileFormatError(f"{node.path}: an automatic radius with no neighbour to take it from")
+
+    def _transition(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        r0 = radius(el, "foreradius", where)
+        r1 = radius(el, "aftradius", where)
+        if r0 is None or r1 is None:
+            siblings = node.parent.children
+            i = siblings.index(node)
+            if r0 is None:
+                r0 = next((r for r in (_outer_radius(p) for p in reversed(siblings[:i])) if r is not None), 0.0)
+            if r1 is None:
+                r1 = next((r for r in (_outer_radius(p) for p in siblings[i + 1:]) if r is not None), r0)
+        shape = text(el, "shape", "conical")
+        if shape != "conical":
+            self.out.notes.append(f"{where}: transition shape {shape!r} flown as a conical transition")
+        comp = {"name": node.name, "shape": "transition", "position_m": node.x_m, "length_m": node.length_m,
+                "fore_diameter_m": 2 * r0, "aft_diameter_m": 2 * r1}
+        t = number(el, "thickness", None, where)
+        filled = flag(el, "filled") or isinstance(t, Filled) or (
+            t is not None and not isinstance(t, Auto) and t >= max(r0, r1))
+        if not filled and t is not None and not isinstance(t, Auto):
+            comp["wall_m"] = t
+        comp.update(_fill(el, where, override))
+        comp.update(_finish(el))
+        self.add(node, comp)
+        self._shoulder(node, "fore", node.x_m, override)
+        self._shoulder(node, "aft", node.aft_m, override)
+
+    # -- inner components --------------------------------------------------------------------------
+    def _innertube(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        # A coupler's automatic radius fills its parent tube (TubeCoupler: outer radius = the parent's inner).
+        r = _outer_radius(node)
+        if r is None:
+            from sdps.errors import FileFormatError
+
+            raise FileFormatError(f"{where}: <outerradius> missing (expected a number)")
+        t = number(el, "thickness", 0.0, where)
+        comp = {"name": node.name, "shape": "tube", "position_m": node.x_m, "length_m": node.length_m,
+                "outer_diameter_m": 2 * r, **_radial_offsets(el, where)}
+        if t and not isinstance(t, Auto) and t < r:
+            comp["wall_m"] = t
+        else:
+            comp["shape"] = "bulkhead"
+        comp.update(_fill(el, where, override))
+        cluster = text(el, "clusterconfiguration", "single")
+        if cluster not in (None, "single"):
+            self.out.notes.append(f"{where}: cluster configuration {cluster!r} (several motor tubes) is flown as one "
+                                  "central tube and motor (sdps has no clusters yet)")
+        self.add(node, comp)
+        if el.find("motormount") is not None:
+            self.out.motor_mounts.append(node)
+
+    _tubecoupler = _innertube
+
+    def _centeringring(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        ro = radius(el, "outerradius", where, _inner_radius(node.parent))
+        ri = radius(el, "innerradius", where, self._inner_tube_radius(node))
+        if ro is None:
+            from sdps.errors import FileFormatError
+
+            raise FileFormatError(f"{where}: an automatic outer radius inside a {node.parent.tag}")
+        comp = {"name": node.name, "shape": "tube" if ri and ri > 0 else "bulkhead", "position_m": node.x_m,
+                "length_m": node.length_m, "outer_diameter_m": 2 * ro, **_radial_offsets(el, where)}
+        if ri and ri > 0:
+            comp["inner_diameter_m"] = 2 * ri
+        comp.update(_fill(el, where, override))
+        self._instances(node, comp)
+
+    def _inner_tube_radius(self, node: Placed) -> float:
+        """OpenRocket's automatic inner radius of a centering ring: the largest inner tube that
+        overlaps it axially (``CenteringRing.getInnerRadius``), else 0."""
+        best = 0.0
+        for s in node.parent.children if node.parent else []:
+            if s.tag == "innertube" and s.x_m < node.aft_m and s.aft_m > node.x_m:
+                r = radius(s.element, "outerradius", s.path)
+                if r is not None:
+                    best = max(best, r)
+        return best
+
+    def _bulkhead(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        ro = radius(el, "outerradius", where, _inner_radius(node.parent))
+        comp = {"name": node.name, "shape": "bulkhead", "position_m": node.x_m, "length_m": node.length_m,
+                "outer_diameter_m": 2 * ro, **_radial_offsets(el, where)}
+        comp.update(_fill(el, where, override))
+        self._instances(node, comp)
+
+    def _engineblock(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        ro = radius(el, "outerradius", where, _inner_radius(node.parent))
+        t = number(el, "thickness", 0.0, where)
+        comp = {"name": node.name, "shape": "tube", "position_m": node.x_m, "length_m": node.length_m,
+                "outer_diameter_m": 2 * ro}
+        if t and not isinstance(t, Auto) and t < ro:
+            comp["wall_m"] = t
+        else:
+            comp["shape"] = "bulkhead"
+        comp.update(_fill(el, where, override))
+        self.add(node, comp)
+
+    def _instances(self, node: Placed, comp: dict) -> None:
+        """A component with ``instancecount`` copies ``instanceseparation`` apart."""
+        el = node.element
+        count = int(float(text(el, "instancecount", "1") or 1))
+        sep = number(el, "instanceseparation", 0.0, node.path) or 0.0
+        for i in range(max(count, 1)):
+            c = dict(comp)
+            c["position_m"] = comp["position_m"] + i * float(sep)
+            if count > 1:
+                c["name"] = f"{comp['name']} {i + 1}"
+            self.add(node, c)
+
+    # -- masses ------------------------------------------------------------------------------------
+    def _packed_point(self, node: Placed, mass_kg: float, what: str) -> None:
+        el = node.element
+        self.add(node, {"name": node.name, "shape": "point_mass", "position_m": node.x_m + node.length_m / 2,
+                        "mass_kg": mass_kg, **_radial_offsets(el, node.path)}, what)
+
+    def _masscomponent(self, node: Placed, override: float | None) -> None:
+        m = override if override is not None else required(node.element, "mass", node.path)
+        self._packed_point(node, m, "mass component")
+
+    def _shockcord(self, node: Placed, override: float | None) -> None:
+        if override is None:
+            kind, density, _ = material_density(node.element) or ("line", 0.0, "")
+            override = required(node.element, "cordlength", node.path) * density
+        self._packed_point(node, override, "shock cord")
+
+    def _parachute(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        d = required(el, "diameter", where)
+        if override is None:
+            _, surface, _ = material_density(el) or ("surface", 0.0, "")
+            _, line, _ = material_density(el, "linematerial") or ("line", 0.0, "")
+            lines = float(number(el, "linecount", 0.0, where) or 0) * float(number(el, "linelength", 0.0, where) or 0)
+            override = math.pi * d * d / 4 * surface + lines * line
+        packed_r = number(el, "packedradius", 0.0, where)
+        packed_d = 2 * packed_r if packed_r and not isinstance(packed_r, Auto) else 0.5 * d
+        self.add(node, {"name": node.name, "shape": "parachute", "position_m": node.x_m,
+                        "length_m": max(node.length_m, 1e-3), "outer_diameter_m": packed_d,
+                        "mass_kg": max(override, 1e-9), "canopy_diameter_m": d}, "packed parachute")
+        cd = number(el, "cd", AUTO, where)
+        chute = {"name": self.out.components[-1]["name"], "diameter_m": d,
+                 "cd": PARACHUTE_DEFAULT_CD if isinstance(cd, Auto) else cd}
+        chute["_event"] = (text(el, "deployevent", "ejection"), float(number(el, "deployaltitude", 0.0, where) or 0),
+                           float(number(el, "deploydelay", 0.0, where) or 0), where)
+        self.out.parachutes.append(chute)
+
+    def _streamer(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        length = required(el, "striplength", where)
+        width = required(el, "stripwidth", where)
+        if override is None:
+            _, surface, _ = material_density(el) or ("surface", 0.0, "")
+            override = length * width * surface
+        self._packed_point(node, override, "packed streamer")
+        cd = number(el, "cd", AUTO, where)
+        # OpenRocket's automatic streamer CD (StreamerCalc / Streamer.getComponentCD): 0.034 (L + W) / L
+        # on the strip area, after the streamer study it cites (Kidwell); a given CD is on the same area.
+        cd_value = 0.034 * (length + width) / length if isinstance(cd, Auto) else cd
+        chute = {"name": self.out.components[-1]["name"], "cds_m2": cd_value * length * width}
+        chute["_event"] = (text(el, "deployevent", "ejection"), float(number(el, "deployaltitude", 0.0, where) or 0),
+                           float(number(el, "deploydelay", 0.0, where) or 0), where)
+        self.out.parachutes.append(chute)
+
+    # -- fins and protuberances --------------------------------------------------------------------
+    def _fin_common(self, node: Placed, override: float | None) -> dict:
+        el, where = node.element, node.path
+        body_r = _outer_radius(node.parent) or 0.0
+        comp = {"name": node.name, "position_m": node.x_m, "count": int(float(text(el, "fincount", "3") or 3)),
+                "thickness_m": required(el, "thickness", where), "body_diameter_m": 2 * body_r}
+        rot = number(el, "rotation", None, where)
+        if rot is None:
+            rot = number(el, "angleoffset", 0.0, where)
+        if rot:
+            comp["roll_deg"] = float(rot)
+        cs = text(el, "crosssection")
+        if cs in ("square", "rounded", "airfoil"):
+            comp["cross_section"] = cs
+        cant = float(number(el, "cant", 0.0, where) or 0.0)
+        fillet = float(number(el, "filletradius", 0.0, where) or 0.0)
+        caps = _caps()
+        if cant:
+            if caps.fin_cant:
+                comp["cant_deg"] = cant
+            else:
+                self.out.notes.append(f"{where}: fin cant {cant:g} deg not flown (no roll forcing yet)")
+        if fillet:
+            if caps.fin_fillet:
+                comp["fillet_radius_m"] = fillet
+            else:
+                self.out.notes.append(f"{where}: root fillet radius {fillet:g} m left out (its mass)")
+        comp.update(_fill(el, where, override))
+        comp.update(_finish(el))
+        return comp
+
+    def _trapezoidfinset(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        comp = self._fin_common(node, override)
+        comp.update({"shape": "trapezoidal_fins", "root_chord_m": required(el, "rootchord", where),
+                     "tip_chord_m": required(el, "tipchord", where), "span_m": required(el, "height", where),
+                     "sweep_m": required(el, "sweeplength", where)})
+        self.add(node, comp)
+
+    def _ellipticalfinset(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        comp = self._fin_common(node, override)
+        if _caps().elliptical_fins:
+            comp.update({"shape": "elliptical_fins", "root_chord_m": required(el, "rootchord", where),
+                         "span_m": required(el, "height", where)})
+        else:
+            # The trapezoid of equal area and span with the ellipse's 0.5 tip-to-root chord ratio is not
+            # equal in CP; flown as a trapezoid with tip chord = root chord * pi/4 (equal area) and a note.
+            root, span = required(el, "rootchord", where), required(el, "height", where)
+            comp.update({"shape": "trapezoidal_fins", "root_chord_m": root, "tip_chord_m": root * (math.pi / 2 - 1),
+                         "span_m": span, "sweep_m": root * (1 - (math.pi / 2 - 1)) / 2})
+            self.out.notes.append(f"{where}: elliptical fins flown as the trapezoid of equal area and span")
+        self.add(node, comp)
+
+    def _freeformfinset(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        points = [[float(p.get("x", "0")), float(p.get("y", "0"))] for p in el.iter("point")]
+        comp = self._fin_common(node, override)
+        if _caps().freeform_fins:
+            comp.update({"shape": "freeform_fins", "points_m": points})
+            self.add(node, comp)
+            return
+        self.out.notes.append(f"{where}: free-form fins are not flown by sdps yet (left out)")
+
+    def _tubefinset(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        if not _caps().tube_fins:
+            self.out.notes.append(f"{where}: tube fins are not flown by sdps yet (left out)")
+            return
+        body_r = _outer_radius(node.parent) or 0.0
+        n = int(float(text(el, "fincount", "6") or 6))
+        r = radius(el, "radius", where)
+        if r is None:
+            # OpenRocket's automatic tube-fin radius (TubeFinSet.getOuterRadius): the tubes touch
+            # their neighbours around the body: r = R sin(pi/N) / (1 - sin(pi/N)).
+            s = math.sin(math.pi / n)
+            r = body_r * s / (1 - s) if n > 2 else body_r
+        comp = {"name": node.name, "shape": "tube_fins", "position_m": node.x_m, "count": n,
+                "length_m": node.length_m, "outer_diameter_m": 2 * r,
+                "wall_m": required(el, "thickness", where), "body_diameter_m": 2 * body_r}
+        rot = number(el, "rotation", None, where)
+        if rot:
+            comp["roll_deg"] = float(rot)
+        comp.update(_fill(el, where, override))
+        comp.update(_finish(el))
+        self.add(node, comp)
+
+    def _launchlug(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        r = required(el, "radius", where)
+        t = float(number(el, "thickness", 0.0, where) or 0.0)
+        body_r = _outer_radius(node.parent) or 0.0
+        phi = float(number(el, "radialdirection", number(el, "angleoffset", 0.0, where), where) or 0.0)
+        count = int(float(text(el, "instancecount", "1") or 1))
+        if _caps().launch_lug:
+            comp = {"name": node.name, "shape": "launch_lug", "position_m": node.x_m, "length_m": node.length_m,
+                    "outer_diameter_m": 2 * r, "inner_diameter_m": 2 * max(r - t, 0.0),
+                    "radial_direction_deg": phi, **_fill(el, where, override), **_finish(el)}
+            self._instances(node, comp)
+            return
+        mass = override if override is not None else (
+            math.pi * (r * r - max(r - t, 0.0) ** 2) * node.length_m * (material_density(el) or (0, 0.0, ""))[1])
+        dy = (body_r + r) * math.cos(math.radians(phi))
+        dz = (body_r + r) * math.sin(math.radians(phi))
+        for i in range(max(count, 1)):
+            self.add(node, {"name": node.name, "shape": "point_mass", "position_m": node.x_m + node.length_m / 2,
+                            "offset_y_m": dy, "offset_z_m": dz, "mass_kg": max(mass, 1e-12)},
+                     "its mass only: sdps has no launch-lug drag yet")
+        self.out.notes.append(f"{where}: launch lug flown as a point mass (no lug drag yet)")
+
+    def _railbutton(self, node: Placed, override: float | None) -> None:
+        el, where = node.element, node.path
+        d_out = required(el, "outerdiameter", where)
+        d_in = float(number(el, "innerdiameter", 0.0, where) or 0.0)
+        height = float(number(el, "height", 0.0, where) or 0.0)
+        base = float(number(el, "baseheight", 0.0, where) or 0.0)
+        flange = float(number(el, "flangeheight", 0.0, where) or 0.0)
+        phi = float(number(el, "angleoffset", 0.0, where) or 0.0)
+        count = int(float(text(el, "instancecount", "1") or 1))
+        sep = float(number(el, "instanceseparation", 0.0, where) or 0.0)
+        if _caps().rail_button:
+            comp = {"name": node.name, "shape": "rail_button", "position_m": node.x_m, "outer_diameter_m": d_out,
+                    "inner_diameter_m": d_in, "height_m": height, "base_height_m": base,
+                    "flange_height_m": flange, "radial_direction_deg": phi, **_fill(el, where, override),
+                    **_finish(el)}
+            for i in range(max(count, 1)):
+                c = dict(comp, position_m=node.x_m + i * sep, name=f"{node.name} {i + 1}" if count > 1 else node.name)
+                self.add(node, c)
+            return
+        # OpenRocket's button volume (RailButton.getComponentVolume): base and flange discs of the
+        # outer diameter, the neck of the inner diameter between them.
+        volume = math.pi / 4 * (d_out ** 2 * (base + flange) + d_in ** 2 * max(height - base - flange, 0.0))
+        mass = override if override is not None else volume * (material_density(el) or (0, 0.0, ""))[1]
+        for i in range(max(count, 1)):
+            self.add(node, {"name": f"{node.name} {i + 1}" if count > 1 else node.name, "shape": "point_mass",
+                            "position_m": node.x_m + i * sep + d_out / 2, "mass_kg": max(mass, 1e-12)},
+                     "its mass only: sdps has no rail-button drag yet")
+        self.out.notes.append(f"{where}: rail buttons flown as point masses (no button drag yet)")
+
+    def _stage(self, node: Placed, override: float | None) -> None:
+        pass
+
+    def _podset(self, node: Placed, override: float | None) -> None:
+        self.out.notes.append(f"{node.path}: pods are not flown by sdps yet (left out with everything in them)")
+        node.children = []
+
+    _parallelstage = _podset
+
+
+@dataclass
+class Capabilities:
+    """Which of the newer component kinds and keys the sdps core accepts (from its case schema)."""
+
+    elliptical_fins: bool
+    freeform_fins: bool
+    tube_fins: bool
+    launch_lug: bool
+    rail_button: bool
+    fin_cant: bool
+    fin_fillet: bool
+    cd_override: bool
+
+
+def _caps() -> Capabilities:
+    from sdps.openrocket import capabilities
+
+    return capabilities()

@@ -1,0 +1,161 @@
+"""Finding a design's motor in a folder of thrust curves with an ``index.csv``.
+
+The folder is OpenRocket's bundled motor database as RASP files (the layout
+of its README: ``<manufacturer>/<file>.eng`` and ``index.csv`` with
+``manufacturer, designation, common_name, digest, file, total_mass_kg,
+propellant_mass_kg, burn_time_s, cg_x_m ...``). An OpenRocket design names its
+motor by manufacturer, designation and a ``digest`` of the curve; the digest
+finds the exact curve, the designation any curve of that name.
+
+Where the folder is: ``$SDPS_MOTOR_DIR``, else ``data/motors`` of the project,
+else ``../shared/motors`` beside the project.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from sdps.errors import InputError
+
+_PROJECT = Path(__file__).resolve().parents[3]
+
+
+@dataclass(frozen=True)
+class MotorEntry:
+    manufacturer: str
+    designation: str
+    common_name: str
+    digest: str
+    path: Path
+    diameter_m: float
+    length_m: float
+    total_mass_kg: float
+    propellant_mass_kg: float
+    burn_time_s: float
+    #: CG of the motor from its fore end, m.
+    cg_x_m: float
+
+
+def motor_dirs() -> list[Path]:
+    """The folders searched, in order."""
+    out = []
+    if os.environ.get("SDPS_MOTOR_DIR"):
+        out.append(Path(os.environ["SDPS_MOTOR_DIR"]))
+    out += [_PROJECT / "data" / "motors", _PROJECT.parent / "shared" / "motors"]
+    return [d for d in out if (d / "index.csv").is_file()]
+
+
+@lru_cache(maxsize=4)
+def _index(folder: Path) -> tuple[MotorEntry, ...]:
+    rows = []
+    with open(folder / "index.csv", newline="", encoding="utf-8") as f:
+        for r in csv.DictReader(f):
+            def num(key: str, default: float = 0.0) -> float:
+                try:
+                    return float(r.get(key) or default)
+                except ValueError:
+                    return default
+
+            rows.append(MotorEntry(
+                manufacturer=r["manufacturer"], designation=r["designation"], common_name=r.get("common_name", ""),
+                digest=r.get("digest", ""), path=folder / r["file"], diameter_m=num("diameter_mm") / 1000,
+                length_m=num("length_mm") / 1000, total_mass_kg=num("total_mass_kg"),
+                propellant_mass_kg=num("propellant_mass_kg"), burn_time_s=num("burn_time_s"),
+                cg_x_m=num("cg_x_m", num("length_mm") / 2000)))
+    return tuple(rows)
+
+
+def _norm(s: str) -> str:
+    return re.sub(r"[^0-9a-z]", "", s.lower())
+
+
+def find_motor(manufacturer: str, designation: str, digest: str | None = None) -> MotorEntry:
+    """The database entry of a motor: by digest when it matches, else by manufacturer and designation."""
+    dirs = motor_dirs()
+    if not dirs:
+        raise InputError("motor database: no folder with an index.csv found (set SDPS_MOTOR_DIR, or give the "
+                         "motor with --motor FILE)")
+    entries = [e for d in dirs for e in _index(d)]
+    if digest:
+        for e in entries:
+            if e.digest == digest:
+                return e
+    want_d, want_m = _norm(designation), _norm(manufacturer)
+    named = [e for e in entries if _norm(e.designation) == want_d or _norm(e.common_name) == want_d]
+    made = [e for e in named if want_m and (want_m in _norm(e.manufacturer) or _norm(e.manufacturer) in want_m)]
+    if made or named:
+        return (made or named)[0]
+    raise InputError(f"motor {manufacturer} {designation}: not in the motor database ({dirs[0]}); "
+                     "give its thrust curve with --motor FILE")
+
+
+def curve_info(path: str | Path) -> dict:
+    """What the importer needs from a thrust-curve file: name, manufacturer, diameter and length (m),
+    loaded and propellant masses (kg), and the time of its last point (s, the burnout that OpenRocket's
+    ejection delay counts from). Formats as the core reads them (see crates/sdps-core/src/propulsion/curve.rs):
+    RASP .eng, RockSim .rse, CSV ``time_s,thrust_n[,mass_kg]`` whose mass column is the motor's mass."""
+    path = Path(path)
+    try:
+        raw = path.read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise InputError(f"motor file {path}: cannot be read ({exc.strerror or exc})") from exc
+    suffix = path.suffix.lower()
+    info = {"name": path.stem, "manufacturer": "", "diameter_m": 0.0, "length_m": 0.0, "total_mass_kg": 0.0,
+            "propellant_mass_kg": 0.0, "end_time_s": 0.0}
+    try:
+        if suffix == ".eng":
+            header = None
+            for line in raw.splitlines():
+                words = line.split(";")[0].split()
+                if not words:
+                    continue
+                if header is None:
+                    header = words
+                    info.update(name=words[0], diameter_m=float(words[1]) / 1000, length_m=float(words[2]) / 1000,
+                                propellant_mass_kg=float(words[4]), total_mass_kg=float(words[5]),
+                                manufacturer=" ".join(words[6:]))
+                    continue
+                try:
+                    t = float(words[0])
+                except ValueError:
+                    break  # the next motor's header
+                info["end_time_s"] = max(info["end_time_s"], t)
+        elif suffix == ".rse":
+            import xml.etree.ElementTree as ET
+
+            engine = ET.fromstring(raw).find(".//engine")
+            info.update(name=engine.get("code", path.stem), manufacturer=engine.get("mfg", ""),
+                        diameter_m=float(engine.get("dia", 0)) / 1000, length_m=float(engine.get("len", 0)) / 1000,
+                        total_mass_kg=float(engine.get("initWt", 0)) / 1000,
+                        propellant_mass_kg=float(engine.get("propWt", 0)) / 1000,
+                        end_time_s=max(float(p.get("t", 0)) for p in engine.iter("eng-data")))
+        else:
+            rows, masses = [], []
+            for line in raw.splitlines():
+                if line.startswith("#"):
+                    for word in line[1:].split():
+                        key, _, value = word.partition("=")
+                        if key in ("diameter_m", "length_m"):
+                            info[key] = float(value)
+                        elif key in ("manufacturer", "designation"):
+                            info["name" if key == "designation" else key] = value
+                    continue
+                cells = [c.strip() for c in line.split(",")]
+                try:
+                    values = [float(c) for c in cells]
+                except ValueError:
+                    continue  # the header line
+                rows.append(values[0])
+                if len(values) > 2:
+                    masses.append(values[2])
+            info["end_time_s"] = max(rows) if rows else 0.0
+            if masses:
+                info.update(total_mass_kg=masses[0], propellant_mass_kg=masses[0] - masses[-1])
+    except (ValueError, IndexError, AttributeError) as exc:
+        raise InputError(f"motor file {path}: not a thrust curve the importer can read ({exc})") from exc
+    return info
