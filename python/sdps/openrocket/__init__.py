@@ -81,8 +81,7 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
         others = ", ".join(s.name for i, s in enumerate(stages) if i != stage)
         notes.append(f"{len(stages)} stages: only {stages[stage].name!r} is flown (staging is not in sdps yet); "
                      f"left out: {others}")
-    for child in stages[stage].children:
-        conv.convert(child)
+    conv.convert(stages[stage])
     imported = conv.out
     sim = conditions.select_simulation(root, simulation, notes)
     case: dict = {"name": (rocket.findtext("name") or path.stem) + (f" ({sim.name})" if sim is not None else "")}
@@ -107,28 +106,77 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
     if recovery:
         case["recovery"] = {"parachutes": recovery}
     case["simulation"] = conditions.simulation_section(sim)
-    _apply_cg_overrides(case, imported)
+    _apply_mass_overrides(case, imported)
     return ImportedCase(case, imported.sources, notes, design=str(path), simulation=sim.name if sim else "",
                         motor=motor_label)
 
 
-def _apply_cg_overrides(case: dict, imported) -> None:
-    """OpenRocket's CG override: the mass of the overridden components acts at the given station. The
-    shapes stay (for the aerodynamics) without mass; a point mass carries theirs at the CG."""
-    if not imported.cg_overrides:
+def _apply_mass_overrides(case: dict, imported) -> None:
+    """OpenRocket's overrides, once the masses of the shapes are known.
+
+    - Mass of a component with its subcomponents (``overridesubcomponentsmass``, also on a stage): the
+      subtree weighs the given total with its CG and its inertia about that CG unchanged, i.e. the
+      difference is a point mass at the subtree's CG (this reproduces the launch mass, CG and pitch
+      inertia of OpenRocket's stored time series of dual-parachute-deployment.ork, whose stage carries
+      such an override; a total below the parts' mass scales them down instead).
+    - CG (``overridecg``): the mass acts at the given station; the shapes stay (for the aerodynamics)
+      without mass and a point mass carries theirs at the CG.
+    """
+    if not imported.cg_overrides and not imported.mass_overrides:
         return
     from sdps import vehicle
 
     comps = imported.components
-    report = vehicle.budget({**case, "motor": {"kind": "none"}, "recovery": {}})
-    masses = {r["name"]: r["mass_kg"] for r in report["components"]}
-    for start, end, station, node in reversed(imported.cg_overrides):
-        total = sum(masses.get(c["name"], 0.0) for c in comps[start:end])
-        for c in comps[start:end]:
-            for k in ("density_kg_m3", "material", "mass_kg"):
-                c.pop(k, None)
-            c["mass_kg"] = 0.0
-        if total > 0:
-            comps.insert(end, {"name": comps[start]["name"] + "_cg", "shape": "point_mass", "position_m": station,
-                               "mass_kg": total})
-            imported.sources.insert(end, f"{node.path} (its mass at the overridden CG)")
+
+    def masses() -> dict[str, float]:
+        report = vehicle.budget({**case, "motor": {"kind": "none"}, "recovery": {}})
+        return {r["name"]: r["mass_kg"] for r in report["components"]}
+
+    if imported.mass_overrides:
+        report = vehicle.budget({**case, "motor": {"kind": "none"}, "recovery": {}})
+        m = {r["name"]: (r["mass_kg"], r["cg_station_m"]) for r in report["components"]}
+        for start, end, total_kg, node in reversed(imported.mass_overrides):
+            parts = [c for c in comps[start:end] if c["shape"] not in _PROPELLANT]
+            now = sum(m[c["name"]][0] for c in parts if c["name"] in m)
+            if now <= 0:
+                imported.notes.append(f"{node.path}: mass override {total_kg:g} kg on parts without mass: ignored")
+                continue
+            cg = sum(m[c["name"]][0] * m[c["name"]][1] for c in parts if c["name"] in m) / now
+            if total_kg >= now:
+                # The difference acts at the subtree's CG: its inertia about that CG is unchanged.
+                comps.insert(end, {"name": _unique(comps, (comps[start]["name"] if node.tag != "stage" else
+                                                            "stage") + "_mass_override"),
+                                   "shape": "point_mass", "position_m": cg, "mass_kg": total_kg - now})
+                imported.sources.insert(end, f"{node.path} (mass override {total_kg:g} kg with its subcomponents: "
+                                        "the difference at their CG)")
+            else:
+                for c in parts:
+                    for k in ("density_kg_m3", "material"):
+                        c.pop(k, None)
+                    c["mass_kg"] = m[c["name"]][0] * total_kg / now
+                imported.notes.append(f"{node.path}: mass override {total_kg:g} kg below the parts' "
+                                      f"{now:.4g} kg: their masses (and so their inertia) scaled down")
+    if imported.cg_overrides:
+        m = masses()
+        for start, end, station, node in reversed(imported.cg_overrides):
+            total = sum(m.get(c["name"], 0.0) for c in comps[start:end])
+            for c in comps[start:end]:
+                for k in ("density_kg_m3", "material", "mass_kg"):
+                    c.pop(k, None)
+                c["mass_kg"] = 0.0
+            if total > 0:
+                comps.insert(end, {"name": comps[start]["name"] + "_cg", "shape": "point_mass",
+                                   "position_m": station, "mass_kg": total})
+                imported.sources.insert(end, f"{node.path} (its mass at the overridden CG)")
+
+
+_PROPELLANT = {"fuel_grain", "oxidizer_tank"}
+
+
+def _unique(components: list[dict], name: str) -> str:
+    names = {c["name"] for c in components}
+    out, n = name, 1
+    while out in names:
+        n += 1
+        out = f"{name}_{n}"
+    return out

@@ -41,8 +41,10 @@ class Imported:
     notes: list[str] = field(default_factory=list)
     #: Names of the components that form the outer body (nose cones, body tubes, transitions).
     outer_body: list[str] = field(default_factory=list)
-    #: (first, end) component indices whose mass OpenRocket puts at a station: (first, end, station, node).
+    #: Components whose mass OpenRocket puts at a station: (first, end index, station, node).
     cg_overrides: list = field(default_factory=list)
+    #: Subtrees whose total mass OpenRocket overrides: (first, end index, mass, node).
+    mass_overrides: list = field(default_factory=list)
 
 
 class _Names:
@@ -119,8 +121,6 @@ class Converter:
     def __init__(self) -> None:
         self.out = Imported()
         self.names = _Names()
-        # Masses that an ancestor's "override subcomponents" replaces: the subtree is massless.
-        self.massless_depth = 0
 
     def add(self, node: Placed, component: dict, note: str = "") -> None:
         component = {"name": self.names(component.pop("name", node.name)), **component}
@@ -140,44 +140,35 @@ class Converter:
 
     def convert(self, node: Placed) -> None:
         override, covers_children = self._mass_override(node)
-        if self.massless_depth:
-            override = 0.0
         handler = getattr(self, f"_{node.tag}", None)
+        start = len(self.out.components)
         if handler is None:
             self.out.notes.append(f"{node.path}: OpenRocket component <{node.tag}> is not flown by sdps "
                                   "(its mass and drag are left out)")
         else:
-            start = len(self.out.components)
-            handler(node, override)
-            cg = number(node.element, "overridecg", None, node.path)
-            if cg is not None and not isinstance(cg, Auto) and len(self.out.components) > start:
-                self._move_mass_to_cg(node, start, node.x_m + cg)
+            handler(node, None if covers_children else override)
             cd = number(node.element, "overridecd", None, node.path)
             if cd is not None and not isinstance(cd, Auto):
-                self.out.notes.append(f"{node.path}: override CD {cd:g}: "
-                                      "applied as cd_override" if self._has_cd_override() else
-                                      f"{node.path}: override CD {cd:g} not applied (sdps has no per-component "
-                                      "drag override yet)")
                 if self._has_cd_override():
                     for comp in self.out.components[start:]:
                         comp["cd_override"] = cd
-        if covers_children:
-            self.massless_depth += 1
+                else:
+                    self.out.notes.append(f"{node.path}: override CD {cd:g} not applied (sdps has no "
+                                          "per-component drag override yet)")
         for child in node.children:
             self.convert(child)
-        if covers_children:
-            self.massless_depth -= 1
+        if covers_children and override is not None:
+            self.out.mass_overrides.append((start, len(self.out.components), override, node))
+        cg = number(node.element, "overridecg", None, node.path)
+        if cg is not None and not isinstance(cg, Auto) and len(self.out.components) > start:
+            end = len(self.out.components) if flag(node.element, "overridesubcomponentscg") else start + 1
+            self.out.cg_overrides.append((start, end, node.x_m + cg, node))
 
     @staticmethod
     def _has_cd_override() -> bool:
         from sdps.openrocket import capabilities
 
         return capabilities().cd_override
-
-    def _move_mass_to_cg(self, node: Placed, start: int, cg_station_m: float) -> None:
-        """OpenRocket's CG override: the component's mass acts at the given station. Recorded here
-        and applied once the masses are known (see :func:`sdps.openrocket.apply_cg_overrides`)."""
-        self.out.cg_overrides.append((start, len(self.out.components), cg_station_m, node))
 
     # -- body components ---------------------------------------------------------------------------
     def _nosecone(self, node: Placed, override: float | None) -> None:
@@ -230,6 +221,7 @@ class Converter:
             return
         t = number(el, f"{side}shoulderthickness", 0.0, where)
         x = station if side == "aft" else station - length
+        # A mass override of the component covers its shoulders (OpenRocket counts them as part of it).
         fill = {"mass_kg": 0.0} if override is not None else _fill(el, where, None)
         comp = {"name": f"{node.name} {side} shoulder", "shape": "tube", "position_m": x, "length_m": length,
                 "outer_diameter_m": 2 * r}
