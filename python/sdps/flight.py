@@ -31,6 +31,9 @@ def load_case(case: CaseLike, base_dir: str | os.PathLike | None = None) -> "_co
     A dict follows the case-file schema (``sdps schema`` prints it); relative
     file paths in it are resolved against ``base_dir`` (default: the current
     folder). Every mistake raises :class:`sdps.InputError` naming the key path.
+    An OpenRocket design (``.ork``) is imported with its default simulation
+    (:func:`sdps.openrocket.import_ork` chooses another); what the import could
+    not map exactly is reported as :class:`sdps.openrocket.OrkImportWarning`.
     """
     if isinstance(case, _core.Case):
         return case
@@ -43,6 +46,15 @@ def load_case(case: CaseLike, base_dir: str | os.PathLike | None = None) -> "_co
     path = Path(case)
     if not path.exists():
         raise _core.InputError(f"case file {str(path)!r} does not exist")
+    if path.suffix.lower() == ".ork":
+        import warnings
+
+        from sdps.openrocket import OrkImportWarning, import_ork
+
+        imported = import_ork(path)
+        for note in imported.notes:
+            warnings.warn(note, OrkImportWarning, stacklevel=2)
+        return load_case(imported.case, base_dir=path.parent)
     return _core.load_case_file(str(path))
 
 

@@ -14,14 +14,39 @@ from sdps.report import summary_table
 
 def register(sub) -> None:
     p = sub.add_parser("run", help="simulate a case file and write trajectory.csv/.parquet and summary.json")
-    p.add_argument("case", help="the case file (TOML)")
+    p.add_argument("case", help="the case file (TOML), or an OpenRocket design (.ork) to import and fly")
     p.add_argument("-o", "--output", default=None,
                    help="output folder (default: out/<case file name>)")
     p.add_argument("--no-files", action="store_true", help="print the summary only")
     p.add_argument("--plots", action="store_true",
                    help="also write figures (OUTDIR/plots/), trajectory.kml and trajectory.geojson")
+    add_import_options(p)
     plot.add_figure_options(p)
     p.set_defaults(func=main)
+
+
+def add_import_options(p) -> None:
+    """The options that choose what of an OpenRocket design is flown."""
+    g = p.add_argument_group("OpenRocket designs (.ork)")
+    g.add_argument("--simulation", default=None,
+                   help="the stored simulation whose launch conditions and motor to fly (number from 1, or name; "
+                        "default: the one of the default motor configuration)")
+    g.add_argument("--motor", default=None, metavar="FILE",
+                   help="a thrust curve (.eng, .rse, CSV) that supplies or replaces the design's motor")
+
+
+def load(args: argparse.Namespace):
+    """The case to fly: a case file as it is, or an OpenRocket design imported (its notes on stderr)."""
+    if Path(args.case).suffix.lower() != ".ork":
+        if args.simulation is not None or args.motor is not None:
+            raise sdps.InputError("--simulation and --motor apply to OpenRocket designs (.ork) only")
+        return args.case
+    from sdps.openrocket import import_ork
+
+    imported = import_ork(args.case, simulation=args.simulation, motor=args.motor)
+    for note in imported.notes:
+        print(f"sdps: note: {note}", file=sys.stderr)
+    return sdps.load_case(imported.case, base_dir=Path(args.case).parent)
 
 
 def output_dir(case_path: str, output: str | None) -> Path:
@@ -57,7 +82,7 @@ def main(args: argparse.Namespace) -> int:
         plot.formats(args.format)  # a bad option is reported before the flight, not after
         if args.no_files:
             raise sdps.InputError("--plots writes files: it cannot go with --no-files")
-    flight = sdps.simulate(args.case)
+    flight = sdps.simulate(load(args))
     print(summary_table(flight.summary, flight.events))
     print_warnings(flight.summary)
     if not args.no_files:

@@ -25,7 +25,11 @@ from sdps.openrocket.components import Capabilities, Converter
 from sdps.openrocket.document import read_document
 from sdps.openrocket.tree import build_tree
 
-__all__ = ["import_ork", "ImportedCase", "capabilities"]
+__all__ = ["import_ork", "ImportedCase", "OrkImportWarning", "capabilities"]
+
+
+class OrkImportWarning(UserWarning):
+    """Something of an OpenRocket design that sdps flies differently or not at all (named in the message)."""
 
 
 @lru_cache(maxsize=1)

@@ -1,0 +1,288 @@
+"""The OpenRocket importer (sdps.openrocket) against hand-computed placements, the file formats,
+and OpenRocket's own stored results.
+
+The synthetic designs below are written here from OpenRocket's document format (version 1.10);
+the example designs of ../shared/validation/openrocket (GPL) are read where present, never copied.
+"""
+
+from __future__ import annotations
+
+import gzip
+import io
+import math
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+import sdps
+from sdps.openrocket import OrkImportWarning, import_ork
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = ROOT.parent / "shared" / "validation" / "openrocket"
+needs_shared = pytest.mark.skipif(not SHARED.exists(), reason="../shared/validation/openrocket is absent")
+
+# A 0.5 m rocket: ogive nose 0.1 m, body tube 0.4 m (r = 0.02 m), three fins at the aft end offset
+# 5 mm forward, a motor tube flush with the aft end, a centring ring with automatic radii in the
+# motor tube's middle, a 20 g mass 0.05 m from the body tube's top, and a parachute.
+DESIGN = """<?xml version='1.0' encoding='utf-8'?>
+<openrocket version="1.10" creator="OpenRocket 24.12">
+  <rocket>
+    <name>Test rocket</name>
+    <motorconfiguration configid="cfg" default="true"><stage number="0" active="true"/></motorconfiguration>
+    <subcomponents>
+      <stage>
+        <name>Sustainer</name>
+        <subcomponents>
+          <nosecone>
+            <name>Nose</name>
+            <finish>smooth</finish>
+            <material type="bulk" density="1050.0">Polystyrene</material>
+            <length>0.1</length><thickness>0.002</thickness><shape>ogive</shape><shapeparameter>1.0</shapeparameter>
+            <aftradius>0.02</aftradius>
+          </nosecone>
+          <bodytube>
+            <name>Body</name>
+            <material type="bulk" density="680.0">Cardboard</material>
+            <length>0.4</length><thickness>0.001</thickness><radius>auto 0.02</radius>
+            <subcomponents>
+              <trapezoidfinset>
+                <name>Fins</name>
+                <fincount>3</fincount>
+                <axialoffset method="bottom">-0.005</axialoffset>
+                <material type="bulk" density="680.0">Cardboard</material>
+                <thickness>0.002</thickness><crosssection>square</crosssection><cant>0.0</cant>
+                <rootchord>0.06</rootchord><tipchord>0.03</tipchord><sweeplength>0.02</sweeplength><height>0.04</height>
+              </trapezoidfinset>
+              <masscomponent>
+                <name>Payload</name>
+                <axialoffset method="top">0.05</axialoffset>
+                <packedlength>0.02</packedlength><packedradius>0.01</packedradius><mass>0.02</mass>
+              </masscomponent>
+              <parachute>
+                <name>Chute</name>
+                <axialoffset method="top">0.1</axialoffset>
+                <packedlength>0.04</packedlength><packedradius>0.01</packedradius>
+                <cd>auto</cd>
+                <material type="surface" density="0.067">Ripstop nylon</material>
+                <deployevent>apogee</deployevent><deployaltitude>200.0</deployaltitude><deploydelay>1.0</deploydelay>
+                <diameter>0.4</diameter><linecount>6</linecount><linelength>0.4</linelength>
+                <linematerial type="line" density="0.0018">Cord</linematerial>
+              </parachute>
+              <centeringring>
+                <name>Ring</name>
+                <axialoffset method="bottom">-0.038</axialoffset>
+                <material type="bulk" density="680.0">Cardboard</material>
+                <length>0.004</length><outerradius>auto</outerradius><innerradius>auto</innerradius>
+              </centeringring>
+              <innertube>
+                <name>Motor tube</name>
+                <axialoffset method="bottom">0.0</axialoffset>
+                <material type="bulk" density="680.0">Cardboard</material>
+                <length>0.08</length><outerradius>0.0095</outerradius><thickness>0.0005</thickness>
+                <clusterconfiguration>single</clusterconfiguration>
+                <motormount>
+                  <ignitionevent>automatic</ignitionevent><ignitiondelay>0.0</ignitiondelay><overhang>0.0</overhang>
+                  <motor configid="cfg"><manufacturer>Test</manufacturer><designation>T10</designation>
+                    <diameter>0.018</diameter><length>0.07</length><delay>3.0</delay></motor>
+                </motormount>
+              </innertube>
+            </subcomponents>
+          </bodytube>
+        </subcomponents>
+      </stage>
+    </subcomponents>
+  </rocket>
+  <simulations>
+    <simulation status="uptodate">
+      <name>Windy</name>
+      <conditions>
+        <configid>cfg</configid>
+        <launchrodlength>1.5</launchrodlength><launchintowind>false</launchintowind>
+        <launchrodangle>5.0</launchrodangle><launchroddirection>45.0</launchroddirection>
+        <windaverage>3.0</windaverage><windturbulence>0.0</windturbulence>
+        <winddirection>3.141592653589793</winddirection>
+        <launchaltitude>100.0</launchaltitude><launchlatitude>40.0</launchlatitude><launchlongitude>-105.0</launchlongitude>
+        <geodeticmethod>flat</geodeticmethod><atmosphere model="isa"/><maxtime>600.0</maxtime>
+      </conditions>
+    </simulation>
+  </simulations>
+</openrocket>
+"""
+
+# A 10 N s test motor: 10 N for 1 s, 10 g of propellant in a 25 g motor.
+MOTOR_ENG = """; test motor
+T10 18 70 3 0.010 0.025 Test
+0.0 10.0
+1.0 10.0
+1.01 0.0
+"""
+
+
+@pytest.fixture()
+def design(tmp_path: Path) -> tuple[Path, Path]:
+    ork = tmp_path / "test.ork"
+    with zipfile.ZipFile(ork, "w") as z:
+        z.writestr("rocket.ork", DESIGN)
+    eng = tmp_path / "T10.eng"
+    eng.write_text(MOTOR_ENG)
+    return ork, eng
+
+
+def by_name(imported) -> dict:
+    return {c["name"]: c for c in imported.case["vehicle"]["components"]}
+
+
+def test_components_sit_where_openrocket_places_them(design):
+    ork, eng = design
+    c = by_name(import_ork(ork, motor=eng))
+    # Stacked: the body tube starts where the nose ends.
+    assert c["body"]["position_m"] == pytest.approx(0.1, abs=1e-12)
+    # "bottom" -0.005: aft ends aligned, 5 mm forward: 0.1 + 0.4 - 0.06 - 0.005.
+    assert c["fins"]["position_m"] == pytest.approx(0.435, abs=1e-12)
+    assert c["fins"]["body_diameter_m"] == pytest.approx(0.04)
+    # A mass component's mass sits at the middle of its packed length: 0.1 + 0.05 + 0.01.
+    assert c["payload"]["position_m"] == pytest.approx(0.16, abs=1e-12)
+    # The motor tube flush with the aft end; the ring 38 mm forward of the aft end with the body's
+    # inner radius (0.02 - 0.001) outside and the motor tube's outer radius inside (OpenRocket's
+    # automatic radii of a centring ring: CenteringRing.getOuterRadius / getInnerRadius).
+    assert c["motor_tube"]["position_m"] == pytest.approx(0.42, abs=1e-12)
+    assert c["ring"]["position_m"] == pytest.approx(0.5 - 0.004 - 0.038, abs=1e-12)
+    assert c["ring"]["outer_diameter_m"] == pytest.approx(0.038)
+    assert c["ring"]["inner_diameter_m"] == pytest.approx(0.019)
+    # The parachute's packed mass: canopy area x 0.067 kg/m^2 + 6 lines x 0.4 m x 0.0018 kg/m.
+    assert c["chute"]["mass_kg"] == pytest.approx(math.pi * 0.2 ** 2 * 0.067 + 6 * 0.4 * 0.0018, rel=1e-12)
+
+
+def test_launch_conditions_motor_and_recovery(design):
+    ork, eng = design
+    imported = import_ork(ork, motor=eng)
+    case = imported.case
+    assert case["launch"]["rail"] == {"length_m": 1.5, "elevation_deg": 85.0, "azimuth_deg": 45.0}
+    assert (case["launch"]["latitude_deg"], case["launch"]["elevation_m"]) == (40.0, 100.0)
+    # OpenRocket's wind direction is where the wind comes from (pi rad: from the south).
+    assert case["environment"]["wind"] == {"speed_m_s": 3.0, "from_deg": pytest.approx(180.0)}
+    m = case["motor"]
+    # The motor's aft end at the mount's aft end (no overhang), its CG at half its length.
+    assert m["nozzle_exit_station_m"] == pytest.approx(0.5)
+    assert m["propellant_cg_station_m"] == pytest.approx(0.5 - 0.035)
+    # The hardware: loaded less propellant mass (a curve motor's file gives only the propellant's drain).
+    assert by_name(imported)["motor_hardware"]["mass_kg"] == pytest.approx(0.015)
+    chute = case["recovery"]["parachutes"][0]
+    assert chute["trigger"] == "apogee" and chute["delay_s"] == 1.0
+    assert chute["cd"] == 0.8  # OpenRocket's automatic parachute CD
+
+
+def test_zipped_gzipped_and_plain_xml_import_alike(design, tmp_path):
+    ork, eng = design
+    plain = tmp_path / "plain.ork"
+    plain.write_text(DESIGN)
+    gz = tmp_path / "gz.ork"
+    gz.write_bytes(gzip.compress(DESIGN.encode()))
+    cases = [import_ork(p, motor=eng).case for p in (ork, plain, gz)]
+    assert cases[0] == cases[1] == cases[2]
+
+
+@pytest.mark.parametrize("content, expected", [
+    (b"not xml at all", "not an OpenRocket design"),
+    (b"<rocket/>", "root element <rocket>"),
+    (b'<openrocket version="2.0"><rocket/></openrocket>', "document version 2.0"),
+    (b"PK\x03\x04garbage", "damaged ZIP"),
+])
+def test_bad_files_get_one_line(tmp_path, content, expected):
+    p = tmp_path / "bad.ork"
+    p.write_bytes(content)
+    with pytest.raises(sdps.FileFormatError) as err:
+        import_ork(p)
+    assert expected in str(err.value) and "\n" not in str(err.value)
+
+
+def test_toml_case_flies_as_the_dict(design, tmp_path):
+    ork, eng = design
+    imported = import_ork(ork, motor=eng)
+    path = tmp_path / "case.toml"
+    path.write_text(imported.to_toml())
+    assert "# OpenRocket: Sustainer / Body / Fins" in path.read_text()
+    a = sdps.simulate(imported.case, record=False).summary
+    b = sdps.simulate(path, record=False).summary
+    # The file rounds every value to 12 significant digits (for readability): a smooth flight moves
+    # by ~1e-12 relative, far inside 1e-8.
+    assert a["apogee_agl_m"] == pytest.approx(b["apogee_agl_m"], rel=1e-8) and a["apogee_agl_m"] > 10
+
+
+def motor_database(tmp_path: Path, eng: Path) -> Path:
+    """A one-motor database in the layout of ../shared/motors (index.csv + manufacturer folders)."""
+    folder = tmp_path / "motors"
+    (folder / "Test").mkdir(parents=True)
+    (folder / "Test" / "Test_T10.eng").write_text(eng.read_text())
+    (folder / "index.csv").write_text(
+        "manufacturer,designation,common_name,diameter_mm,length_mm,total_mass_kg,propellant_mass_kg,digest,file,"
+        "cg_x_m\nTest,T10,T10,18,70,0.025,0.010,abc,Test/Test_T10.eng,0.035\n")
+    return folder
+
+
+def test_ork_path_flies_directly_with_the_database_motor(design, tmp_path, monkeypatch):
+    ork, eng = design
+    monkeypatch.setenv("SDPS_MOTOR_DIR", str(motor_database(tmp_path, eng)))
+    direct = sdps.simulate(ork, record=False).summary
+    given = sdps.simulate(import_ork(ork, motor=eng).case, record=False).summary
+    assert direct["apogee_agl_m"] == pytest.approx(given["apogee_agl_m"], rel=1e-12)
+
+
+def test_what_cannot_be_flown_is_named(design, tmp_path, monkeypatch):
+    ork, eng = design
+    monkeypatch.setenv("SDPS_MOTOR_DIR", str(motor_database(tmp_path, eng)))
+    pods = tmp_path / "pods.ork"
+    pods.write_text(DESIGN.replace("<subcomponents>\n              <trapezoidfinset>",
+                                   "<subcomponents>\n              <podset><name>Side pods</name>"
+                                   "<axialoffset method=\"top\">0.0</axialoffset></podset>\n"
+                                   "              <trapezoidfinset>", 1))
+    with pytest.warns(OrkImportWarning, match="Sustainer / Body / Side pods: pods are not flown"):
+        sdps.load_case(pods)
+
+
+def test_a_missing_motor_names_the_way_out(design, monkeypatch):
+    ork, _ = design
+    monkeypatch.setattr("sdps.openrocket.motors.motor_dirs", lambda: [])
+    with pytest.raises(sdps.InputError, match="--motor FILE"):
+        import_ork(ork)
+
+
+def test_cli_import_and_run(design, tmp_path):
+    ork, eng = design
+    out = tmp_path / "case.toml"
+    run = [sys.executable, "-m", "sdps"]
+    r = subprocess.run(run + ["import", str(ork), "--motor", str(eng), "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert out.exists() and "wrote" in r.stdout
+    r = subprocess.run(run + ["run", str(ork), "--motor", str(eng), "--no-files"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "Apogee" in r.stdout
+    r = subprocess.run(run + ["run", str(out), "--motor", str(eng), "--no-files"], capture_output=True, text=True)
+    assert r.returncode == 2 and "apply to OpenRocket designs" in r.stderr
+
+
+# -- against OpenRocket's stored results ------------------------------------------------------------
+
+TIMESERIES = [("a-simple-model-rocket", "A_simple_model_rocket", "Sustainer", 5),
+              ("dual-parachute-deployment", "Dual_parachute_deployment", "Sustainer", 6)]
+
+
+@needs_shared
+@pytest.mark.parametrize("design, prefix, branch, sims", TIMESERIES)
+def test_launch_mass_and_cg_match_openrocket(design, prefix, branch, sims):
+    # OpenRocket's stored launch mass (3-4 digits) and CG (3 digits) of each simulation: the
+    # components' masses from their materials, the overrides (dual-parachute-deployment's stage
+    # overrides its total) and the motor from the database. Tolerances: the stored values are
+    # rounded to 1 g and 1 mm (0.065 kg, 0.248 m), so +-0.5 g and +-0.5 mm, plus 0.2 % of the mass and
+    # 2 mm of CG for the shapes OpenRocket integrates differently (shoulders, the motor as a
+    # uniform cylinder); the largest differences seen are 0.4 g and 1.8 mm.
+    for i in range(1, sims + 1):
+        imported = import_ork(SHARED / "ork" / f"{design}.ork", simulation=i)
+        report = sdps.vehicle.budget(imported.case)
+        first = pd.read_csv(SHARED / "timeseries" / f"{prefix}__sim{i}__{branch}.csv").iloc[0]
+        assert report["ignition"]["mass_kg"] == pytest.approx(first["Mass"], abs=0.0005 + 0.002 * first["Mass"]), (design, i)
+        assert report["ignition"]["cg_station_m"] == pytest.approx(first["CG location"], abs=0.0025), (design, i)
