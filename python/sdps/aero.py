@@ -1,4 +1,4 @@
-"""Aerodynamics estimated from a case's ``[aerodynamics.geometry]``, and its plots.
+"""Aerodynamics estimated from a case's components (or its ``[aerodynamics.geometry]``), and its plots.
 
 >>> import sdps
 >>> est = sdps.aero.estimate("examples/validation-vehicle-geometry.toml")   # doctest: +SKIP
@@ -34,7 +34,7 @@ class Estimate:
 
 
 def estimate(case: CaseLike) -> Estimate:
-    """Estimates the aerodynamics of a case that has an ``[aerodynamics.geometry]``."""
+    """Estimates the aerodynamics of a case from its components (or its ``[aerodynamics.geometry]``)."""
     raw = _core.estimate_aero(load_case(case))
     return Estimate(raw["table_csv"], pd.DataFrame({k: v for k, v in raw["points"].items()}), list(raw["notes"]))
 
@@ -50,7 +50,8 @@ def estimate_geometry(geometry: dict, reference_area_m2: float, reference_diamet
 
 
 def plot(est: Estimate, outdir: str | os.PathLike, flight=None) -> list[Path]:
-    """Writes aero_cd.png, aero_cn_alpha.png, aero_cp.png and, given a flight,
+    """Writes aero_cd.png, aero_cn_alpha.png, aero_cp.png (against Mach), aero_alpha.png (CN, CA and
+    CP against the angle of attack at several Mach numbers) and, given a flight,
     static_margin.png (static margin in calibres from rail exit to apogee)."""
     import matplotlib
 
@@ -94,6 +95,28 @@ def plot(est: Estimate, outdir: str | os.PathLike, flight=None) -> list[Path]:
     ax.set_ylabel("CP, m aft of the nose tip")
     ax.grid(True, alpha=0.3)
     save(fig, "aero_cp.png")
+
+    # Against the angle of attack (0-180 deg, the table the flight reads) at a few Mach numbers.
+    import io
+
+    table = pd.read_csv(io.StringIO(est.table_csv), comment="#")
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    machs = sorted(set(table["mach"]))
+    for m in [x for x in (0.3, 0.8, 1.2, 2.0, 3.0) if machs[0] <= x <= machs[-1]]:
+        node = min(machs, key=lambda x: abs(x - m))
+        rows = table[table["mach"] == node]
+        label = f"Mach {node:g}"
+        axes[0].plot(rows["alpha_deg"], rows["cn"], label=label)
+        ca = rows["ca_power_off"] if "ca_power_off" in rows else rows.get("ca")
+        if ca is not None:
+            axes[1].plot(rows["alpha_deg"], ca, label=label)
+        axes[2].plot(rows["alpha_deg"], rows["cp_station_m"], label=label)
+    for ax, name in zip(axes, ("CN", "CA (power off)", "CP, m aft of the nose tip")):
+        ax.set_xlabel("total angle of attack, deg")
+        ax.set_ylabel(name)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend()
+    save(fig, "aero_alpha.png")
 
     if flight is not None:
         h = flight.history

@@ -1,6 +1,7 @@
 """``sdps aero CASE.toml [-o OUTDIR]``: estimate the aerodynamic table from the
-case's ``[aerodynamics.geometry]``, write it (sdps CSV) and plot CD, CN_alpha and
-CP against Mach and the static margin through the flight."""
+case's components (or its ``[aerodynamics.geometry]``), write it (sdps CSV), plot
+CD, CN_alpha and CP against Mach, CN, CA and CP against the angle of attack, and
+the static margin through the flight."""
 
 from __future__ import annotations
 
@@ -13,9 +14,9 @@ from sdps.commands.run import warn_outside_table
 
 
 def register(sub) -> None:
-    p = sub.add_parser("aero", help="estimate the aerodynamic table from the case's [aerodynamics.geometry] "
-                                    "and plot it")
-    p.add_argument("case", help="the case file (TOML) with an [aerodynamics.geometry] section")
+    p = sub.add_parser("aero", help="estimate the aerodynamic table from the case's components "
+                                    "(or [aerodynamics.geometry]) and plot it")
+    p.add_argument("case", help="the case file (TOML) or an OpenRocket design (.ork)")
     p.add_argument("-o", "--output", default=None, help="output folder (default: out/<case file name>)")
     p.add_argument("--no-flight", action="store_true", help="skip the flight (and the static-margin plot)")
     p.set_defaults(func=main)
