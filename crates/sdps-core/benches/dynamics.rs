@@ -37,6 +37,7 @@ fn bench(c: &mut Criterion) {
         cp_station_default_m: None,
         damping_default_per_rad: Vector3::zeros(),
         scale: CoefficientScale::default(),
+        damping_reference: None,
     };
     let motor = CurveMotor {
         curve: ThrustCurve::constant(2500.0, 25.0, 36.0).unwrap(),

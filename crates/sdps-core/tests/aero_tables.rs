@@ -91,6 +91,7 @@ fn model(t: AeroTable) -> TableAero {
         cp_station_default_m: None,
         damping_default_per_rad: Vector3::zeros(),
         scale: CoefficientScale::default(),
+        damping_reference: None,
     }
 }
 

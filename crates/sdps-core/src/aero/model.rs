@@ -23,10 +23,22 @@
 //!
 //! The motor state (thrust fraction) is an axis clamped to the table without
 //! counting as out of table: the thrust of a curve can exceed its nominal value.
+//!
+//! Rate terms (docs/models/aero-rates.md): the damping derivatives `clp`,
+//! `cmq`, `cnr`, the rate forces `cn_q`, `cy_r` (acting at the CG, F_z = -q S
+//! CN_q q_hat, F_y = q S CY_r r_hat with q_hat = q L / 2V) and the roll forcing
+//! `cl_forcing` (M_x = q S L CL_forcing). Without a [`DampingReference`] the
+//! derivatives are taken about the current CG as they are tabulated; with one
+//! they are moved from its station to the current CG by the exact transfer of
+//! the quasi-steady point-surface model (Etkin & Reid, *Dynamics of Flight*,
+//! 3rd ed., 1996, §5.9; Niskanen 2009 §3.3), see [`transfer_rate_derivatives`].
 
-use super::grid::MAX_VALUES;
+use super::grid::{Grid, GridAxis, ALPHA, MACH, MAX_VALUES, THRUST};
 use super::table::{AeroTable, Coef, ForceSet};
-use crate::dynamics::models::{body_force_from_coefficients, damping_moment, AeroInput, AeroModel, AeroSample};
+use crate::dynamics::models::{
+    body_force_from_coefficients, damping_moment, rate_force, AeroInput, AeroModel, AeroSample,
+};
+use crate::error::{SdpsError, SdpsResult};
 use nalgebra::Vector3;
 
 /// Per-flight multipliers on the coefficient families.
@@ -67,29 +79,234 @@ pub struct TableAero {
     /// Used for each of Clp, Cmq, Cnr that the table lacks, per rad.
     pub damping_default_per_rad: Vector3<f64>,
     pub scale: CoefficientScale,
+    /// The point the rate derivatives (cmq, cnr, cn_q, cy_r, and the Cmq/Cnr
+    /// defaults) are about; `None`: about the current CG, wherever it is.
+    /// Set with [`TableAero::with_damping_reference`].
+    pub damping_reference: Option<DampingReference>,
+}
+
+/// Where the transfer of the rate derivatives takes the linear normal-force
+/// slope A0 = sum CN_alpha_i from (per rad).
+#[derive(Debug, Clone, PartialEq)]
+pub enum NormalForceSlope {
+    /// The table's `cn_alpha_per_rad` column at the current point.
+    Column,
+    /// The table's CN at its nonzero alpha node nearest zero over that angle,
+    /// precomputed on the table's Mach and motor-state nodes at zero sideslip
+    /// (one value per node: interpolating it is interpolating the table).
+    Tabulated(Grid),
+    /// A constant (the case's `aerodynamics.cn_alpha_per_rad`).
+    Constant(f64),
+}
+
+/// The reference point of a table's rate derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DampingReference {
+    /// Station of the point `cmq`, `cnr`, `cn_q`, `cy_r` are about, m aft of the nose tip.
+    pub station_m: f64,
+    /// The slope A0 of the transfer.
+    pub slope: NormalForceSlope,
+    /// The yaw pair is the pitch pair (Cn_r = Cm_q, CY_r = CN_q): an
+    /// axisymmetric table that gives no yaw damping of its own.
+    pub yaw_from_pitch: bool,
+}
+
+/// Moves a rate-derivative pair from a reference point to a point
+/// `offset_cal` reference lengths aft of it (Delta = (s_c - s_r) / L).
+///
+/// For lifting surfaces CN_alpha_i at stations x_i (calibres from the
+/// reference), with A0 = sum CN_alpha_i, A1 = sum CN_alpha_i x_i and
+/// A2 = sum CN_alpha_i x_i^2, a pitch rate gives each surface the incidence
+/// q (x_i - Delta) L / V, so about the new point (Etkin & Reid 1996, §5.9)
+///
+/// ```text
+/// CN_q = 2 sum CN_alpha_i (x_i - Delta)   = CN_q(ref) - 2 Delta A0
+/// Cm_q = -2 sum CN_alpha_i (x_i - Delta)^2 = Cm_q(ref) + 2 Delta CN_q(ref) - 2 Delta^2 A0
+/// ```
+///
+/// exactly. The same holds for the yaw pair (Cn_r, CY_r) of an axisymmetric
+/// vehicle. Returns (moment derivative, force derivative) about the new point.
+#[inline]
+pub fn transfer_rate_derivatives(moment: f64, force: f64, slope_per_rad: f64, offset_cal: f64) -> (f64, f64) {
+    (
+        moment + 2.0 * offset_cal * force - 2.0 * offset_cal * offset_cal * slope_per_rad,
+        force - 2.0 * offset_cal * slope_per_rad,
+    )
+}
+
+impl NormalForceSlope {
+    /// The slope a table's rate terms are moved with: its `cn_alpha_per_rad`
+    /// column, else its CN at its first nonzero alpha node over that angle,
+    /// else `constant_per_rad`.
+    pub fn of_table(table: &AeroTable, constant_per_rad: f64) -> Self {
+        if table.has(Coef::CnAlpha) {
+            return NormalForceSlope::Column;
+        }
+        let has_normal = match table.force_set {
+            ForceSet::AxialNormal => table.has(Coef::Cn),
+            ForceSet::DragLift | ForceSet::WindAxes => true,
+        };
+        // The nonzero alpha node nearest zero (a positive one first).
+        let alphas = table.axis_nodes(ALPHA);
+        let alpha_deg = alphas.iter().copied().filter(|a| *a > 0.0).reduce(f64::min).or(alphas
+            .iter()
+            .copied()
+            .filter(|a| *a < 0.0)
+            .reduce(f64::max));
+        let Some(alpha_deg) = alpha_deg.filter(|_| has_normal) else {
+            return NormalForceSlope::Constant(constant_per_rad);
+        };
+        let axes: Vec<GridAxis> = [MACH, THRUST]
+            .iter()
+            .filter_map(|k| table.grid.axis(*k).cloned())
+            .collect();
+        let mach = table.axis_nodes(MACH);
+        let thrust = table.axis_nodes(THRUST);
+        let (mach, thrust) = (
+            if mach.is_empty() { &[0.0][..] } else { mach },
+            if thrust.is_empty() { &[0.0][..] } else { thrust },
+        );
+        let (sa, ca) = alpha_deg.to_radians().sin_cos();
+        let mut v = [0.0; MAX_VALUES];
+        let mut data = Vec::with_capacity(mach.len() * thrust.len());
+        // Node-major with the last axis fastest: Mach, then the motor state.
+        for &m in mach {
+            for &f in thrust {
+                table.eval(&[m, alpha_deg, 0.0, f], &mut v);
+                let cn = match table.force_set {
+                    ForceSet::AxialNormal => table.get(&v, Coef::Cn).unwrap_or(0.0),
+                    // Body normal force at zero sideslip: CN = CL cos a + CD sin a (N09 eq. 3.1).
+                    _ => table.get(&v, Coef::Cl).unwrap_or(0.0) * ca + table.get(&v, Coef::Cd).unwrap_or(0.0) * sa,
+                };
+                data.push(cn / alpha_deg.to_radians());
+            }
+        }
+        NormalForceSlope::Tabulated(Grid::new(axes, 1, data))
+    }
+
+    /// The slope at the current Mach and motor state, per rad.
+    #[inline]
+    fn at(&self, table: &AeroTable, v: &[f64; MAX_VALUES], input: &AeroInput) -> f64 {
+        match self {
+            NormalForceSlope::Column => table.get(v, Coef::CnAlpha).unwrap_or(0.0),
+            NormalForceSlope::Tabulated(grid) => {
+                let mut out = [0.0; MAX_VALUES];
+                grid.eval(&[input.mach, 0.0, 0.0, input.thrust_fraction.max(0.0)], &mut out);
+                out[0]
+            }
+            NormalForceSlope::Constant(c) => *c,
+        }
+    }
 }
 
 impl TableAero {
     /// Station the moment columns refer to: the nose tip (m aft of it).
     pub const MOMENT_REFERENCE_STATION_M: f64 = 0.0;
 
+    /// The model with its rate derivatives about `station_m` (m aft of the
+    /// nose tip), moved to the current CG at every evaluation. The table must
+    /// give `cn_q` (the transfer of Cm_q needs CN_q at the reference) and, in a
+    /// six-component table, `cy_r`; an axisymmetric table without `cnr` (and
+    /// with no `cnr` default, `cnr_default_given` false) flies Cn_r = Cm_q and
+    /// CY_r = CN_q by symmetry. Errors name `aerodynamics.damping_reference_m`.
+    pub fn with_damping_reference(mut self, station_m: f64, cnr_default_given: bool) -> SdpsResult<Self> {
+        const KEY: &str = "aerodynamics.damping_reference_m";
+        let t = &self.table;
+        if !station_m.is_finite() {
+            return Err(SdpsError::invalid(
+                KEY,
+                station_m,
+                "a finite station, m aft of the nose tip",
+            ));
+        }
+        if !t.has(Coef::CnQ) {
+            return Err(SdpsError::invalid(
+                KEY,
+                station_m,
+                format!(
+                    "a table with a 'cn_q' column ({} has none): moving cmq to the CG needs the pitch-rate normal \
+                     force at the reference",
+                    t.source.display()
+                ),
+            ));
+        }
+        let axisymmetric = t.force_set != ForceSet::WindAxes;
+        if !axisymmetric && !t.has(Coef::CyR) {
+            return Err(SdpsError::invalid(
+                KEY,
+                station_m,
+                format!(
+                    "a six-component table with a 'cy_r' column ({} has none): its yaw pair does not follow from \
+                     the pitch pair",
+                    t.source.display()
+                ),
+            ));
+        }
+        let yaw_from_pitch = axisymmetric && !t.has(Coef::Cnr) && !t.has(Coef::CyR) && !cnr_default_given;
+        self.damping_reference = Some(DampingReference {
+            station_m,
+            slope: NormalForceSlope::of_table(t, self.cn_alpha_default_per_rad),
+            yaw_from_pitch,
+        });
+        Ok(self)
+    }
+
+    /// The moment and force of the rate terms about and at the CG: damping
+    /// (moved to the CG when there is a reference), the rate forces and the
+    /// roll forcing.
     #[inline]
-    fn damping(&self, v: &[f64; MAX_VALUES], input: &AeroInput) -> Vector3<f64> {
+    fn rate_terms(&self, v: &[f64; MAX_VALUES], input: &AeroInput) -> (Vector3<f64>, Option<Vector3<f64>>) {
         let t = &self.table;
         let d = &self.damping_default_per_rad;
-        let derivs = Vector3::new(
-            t.get(v, Coef::Clp).unwrap_or(d.x),
-            t.get(v, Coef::Cmq).unwrap_or(d.y),
-            t.get(v, Coef::Cnr).unwrap_or(d.z),
-        );
-        damping_moment(
+        let clp = t.get(v, Coef::Clp).unwrap_or(d.x);
+        let mut cm_q = t.get(v, Coef::Cmq).unwrap_or(d.y);
+        let mut cn_q = t.get(v, Coef::CnQ).unwrap_or(0.0);
+        let (mut cn_r, mut cy_r) = match &self.damping_reference {
+            Some(r) if r.yaw_from_pitch => (cm_q, cn_q),
+            // An axisymmetric table's yaw-rate side force is its pitch-rate normal force.
+            _ => (
+                t.get(v, Coef::Cnr).unwrap_or(d.z),
+                t.get(v, Coef::CyR)
+                    .or_else(|| {
+                        (t.force_set != ForceSet::WindAxes)
+                            .then(|| t.get(v, Coef::CnQ))
+                            .flatten()
+                    })
+                    .unwrap_or(0.0),
+            ),
+        };
+        let l = &self.reference_length_m;
+        if let Some(r) = &self.damping_reference {
+            let a0 = r.slope.at(t, v, input);
+            let offset_m = -input.cg_body_m.x - r.station_m;
+            (cm_q, cn_q) = transfer_rate_derivatives(cm_q, cn_q, a0, offset_m / l.y);
+            (cn_r, cy_r) = transfer_rate_derivatives(cn_r, cy_r, a0, offset_m / l.z);
+        }
+        let s = &self.scale;
+        let mut moment = damping_moment(
             input.density_kg_m3,
             input.airspeed_m_s,
             self.reference_area_m2,
-            &self.reference_length_m,
-            &(self.scale.damping * derivs),
+            l,
+            &(s.damping * Vector3::new(clp, cm_q, cn_r)),
             &input.omega_body_rad_s,
-        )
+        );
+        if let Some(forcing) = t.get(v, Coef::ClForcing) {
+            moment.x += s.cm * input.dynamic_pressure_pa * self.reference_area_m2 * l.x * forcing;
+        }
+        let has_rate_force = self.damping_reference.is_some() || t.has(Coef::CnQ) || t.has(Coef::CyR);
+        let force = has_rate_force.then(|| {
+            rate_force(
+                input.density_kg_m3,
+                input.airspeed_m_s,
+                self.reference_area_m2,
+                l,
+                s.damping * cn_q,
+                s.damping * cy_r,
+                &input.omega_body_rad_s,
+            )
+        });
+        (moment, force)
     }
 
     #[inline]
@@ -127,11 +344,15 @@ impl TableAero {
         } else {
             Vector3::zeros()
         };
-        let force = Vector3::new(-q_s * ca, 0.0, 0.0) + normal;
-        let mut moment = self.damping(&v, input);
+        let mut force = Vector3::new(-q_s * ca, 0.0, 0.0) + normal;
+        let (mut moment, rate_force) = self.rate_terms(&v, input);
         if let Some(cp) = cp {
             let arm = Vector3::new(-cp, 0.0, 0.0) - input.cg_body_m;
             moment += self.scale.cm * arm.cross(&normal);
+        }
+        // The rate forces act at the CG: their moment is in the damping derivatives.
+        if let Some(f) = rate_force {
+            force += f;
         }
         // Wind-axis lift in the crossflow plane, resolved into the paper's CL and CY.
         let lift = cn * ca_ - ca * sa;
@@ -177,7 +398,7 @@ impl TableAero {
         let cy = s.cn * t.get(&v, Coef::Cy).unwrap_or(0.0);
         let q_s = input.dynamic_pressure_pa * self.reference_area_m2;
         let force = body_force_from_coefficients(q_s, cd, cl, cy, alpha, beta);
-        let mut moment = self.damping(&v, input);
+        let (mut moment, rate_force) = self.rate_terms(&v, input);
         let cp = t.get(&v, Coef::Cp).or(self.cp_station_default_m);
         let l = &self.reference_length_m;
         let has_moments = t.has(Coef::ClRoll) || t.has(Coef::CmPitch) || t.has(Coef::CnYaw);
@@ -194,6 +415,11 @@ impl TableAero {
             let arm = Vector3::new(-cp, 0.0, 0.0) - input.cg_body_m;
             moment += s.cm * arm.cross(&force);
         }
+        // The rate forces act at the CG (after the static moments were carried there).
+        let force = match rate_force {
+            Some(f) => force + f,
+            None => force,
+        };
         AeroSample {
             force_body_n: force,
             moment_body_n_m: moment,
@@ -230,13 +456,22 @@ impl TableAero {
         let t = &self.table;
         t.has(Coef::Clp) || t.has(Coef::Cmq) || t.has(Coef::Cnr)
     }
+
+    /// True when the table tabulates a rate derivative that depends on the
+    /// point it is about (cmq, cnr, cn_q, cy_r).
+    pub fn table_has_rate_derivatives_about_a_point(&self) -> bool {
+        let t = &self.table;
+        t.has(Coef::Cmq) || t.has(Coef::Cnr) || t.has(Coef::CnQ) || t.has(Coef::CyR)
+    }
 }
 
 /// A measured or computed drag curve flown together with the normal force,
 /// centre of pressure and damping of another model (the estimate from the
 /// vehicle's components): the axial force of `drag`, everything across the
-/// axis from `rest`. The axial force acts along the body axis, so it adds no
-/// moment; the moments are `rest`'s.
+/// axis from `rest` (its normal force and its rate forces `cn_q`, `cy_r`,
+/// which act across the axis too). The axial force acts along the body axis,
+/// so it adds no moment; the moments (damping and roll forcing included) are
+/// `rest`'s.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DragOverride {
     /// A table that brings the drag (axial force) only.

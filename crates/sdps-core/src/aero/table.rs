@@ -15,7 +15,12 @@
 //! `ca`, `cn` (axial and normal force, body axes); `cn_alpha_per_rad`
 //! (normal-force slope); `cp_station_m` (centre of pressure, m aft of the nose
 //! tip); `cl_roll`, `cm_pitch`, `cn_yaw` (moment coefficients about the moment
-//! reference station); `clp`, `cmq`, `cnr` (damping derivatives per rad). Any
+//! reference station); `clp`, `cmq`, `cnr` (damping derivatives per rad);
+//! `cn_q`, `cy_r` (pitch- and yaw-rate normal and side force per unit
+//! omega d / 2V); `cl_forcing` (roll moment at zero roll rate, e.g. fin cant;
+//! it does not make a table six-component). Next to a `cn` or `cl` column,
+//! `cn_alpha_per_rad` is the linear normal-force slope the rate terms use
+//! (docs/models/aero-rates.md). Any
 //! coefficient may instead come as a pair `X_power_off`, `X_power_on`, which
 //! makes the motor state an axis (the plume coupling: values blend linearly
 //! with the thrust fraction). Header names are case-insensitive, which is
@@ -44,10 +49,16 @@ pub enum Coef {
     Clp,
     Cmq,
     Cnr,
+    /// Pitch-rate normal force CN_q (per unit q d / 2V), at the CG.
+    CnQ,
+    /// Yaw-rate side force CY_r (per unit r d / 2V), at the CG.
+    CyR,
+    /// Roll moment at zero roll rate (fin cant), on the roll reference length.
+    ClForcing,
 }
 
 /// Number of coefficient kinds.
-pub const COEFS: usize = 13;
+pub const COEFS: usize = 16;
 /// Column names, in [`Coef`] order.
 pub const COEF_NAMES: [&str; COEFS] = [
     "cd",
@@ -63,6 +74,9 @@ pub const COEF_NAMES: [&str; COEFS] = [
     "clp",
     "cmq",
     "cnr",
+    "cn_q",
+    "cy_r",
+    "cl_forcing",
 ];
 const ALL: [Coef; COEFS] = [
     Coef::Cd,
@@ -78,6 +92,9 @@ const ALL: [Coef; COEFS] = [
     Coef::Clp,
     Coef::Cmq,
     Coef::Cnr,
+    Coef::CnQ,
+    Coef::CyR,
+    Coef::ClForcing,
 ];
 /// Axis column names, indexed by the grid axis kinds.
 pub const AXIS_NAMES: [&str; AXES] = ["mach", "alpha_deg", "beta_deg", "thrust_fraction"];
@@ -497,6 +514,13 @@ impl AeroTable {
         self.grid.axis(kind).map(|a| a.nodes.as_slice()).unwrap_or(&[])
     }
 
+    /// Largest magnitude of a coefficient over the nodes (`None`: not in the table).
+    pub fn max_abs(&self, c: Coef) -> Option<f64> {
+        let i = self.slot[c as usize]?;
+        let w = self.grid.width;
+        Some((0..self.grid.node_count()).fold(0.0, |m: f64, n| m.max(self.grid.data[n * w + i].abs())))
+    }
+
     /// Whether the table gives a centre of pressure.
     pub fn has_cp(&self) -> bool {
         self.has(Coef::Cp)
@@ -619,11 +643,12 @@ fn force_set(path: &Path, axes: &[GridAxis], slot: &[Option<usize>; COEFS]) -> S
         || has(Coef::CmPitch)
         || has(Coef::CnYaw);
     if six {
-        if !has(Coef::Cd) || has(Coef::Ca) || has(Coef::Cn) || has(Coef::CnAlpha) {
+        // `cn_alpha_per_rad` may come along: there it is only the slope the rate terms use.
+        if !has(Coef::Cd) || has(Coef::Ca) || has(Coef::Cn) {
             return Err(header_error(
                 path,
                 "a table with a 'beta_deg' axis or cy/cl_roll/cm_pitch/cn_yaw columns gives the wind-axis forces \
-                 'cd' (required), 'cl', 'cy' (not ca, cn or cn_alpha_per_rad)",
+                 'cd' (required), 'cl', 'cy' (not ca or cn)",
             ));
         }
         if has(Coef::Cp) && (has(Coef::ClRoll) || has(Coef::CmPitch) || has(Coef::CnYaw)) {
@@ -645,11 +670,12 @@ fn force_set(path: &Path, axes: &[GridAxis], slot: &[Option<usize>; COEFS]) -> S
         }
         _ => {}
     }
-    let normals = [Coef::Cn, Coef::CnAlpha, Coef::Cl].iter().filter(|c| has(**c)).count();
-    if normals > 1 {
+    // Next to 'cn' or 'cl', a 'cn_alpha_per_rad' column is not a second normal
+    // force but the linear slope the rate terms use (see TableAero).
+    if has(Coef::Cn) && has(Coef::Cl) {
         return Err(header_error(
             path,
-            "give the normal force one way: 'cn', 'cn_alpha_per_rad', or 'cl' (with 'cd')",
+            "give the normal force one way: 'cn' (with 'ca'), 'cl' (with 'cd'), or 'cn_alpha_per_rad' alone",
         ));
     }
     if has(Coef::Cl) {

@@ -102,6 +102,7 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
         cp_station_default_m: a.cp_station_m,
         damping_default_per_rad: damping,
         scale: s,
+        damping_reference: None,
     };
     let mut assumptions = Vec::new();
     if let Some(file) = &a.table {

@@ -222,6 +222,28 @@ pub fn damping_moment(
     )
 }
 
+/// Rate forces at the CG from the pitch- and yaw-rate derivatives (per unit
+/// omega L / 2V): F_z = -q S CN_q (q L_pitch / 2V), F_y = q S CY_r (r L_yaw / 2V),
+/// written as rho V S L C omega / 4 so that they are finite (zero) at V = 0.
+/// With CN_q > 0 (lifting surfaces aft of the CG) a nose-up rate, which moves
+/// the tail down through the air, raises the tail's incidence and pushes it up
+/// (-z); a nose-right yaw rate swings the tail to port and it is pushed to
+/// starboard (+y). Etkin & Reid, *Dynamics of Flight*, 1996, §5.9 (their
+/// C_Zq = -CN_q, C_Yr = CY_r).
+#[inline]
+pub fn rate_force(
+    density_kg_m3: f64,
+    airspeed_m_s: f64,
+    area_m2: f64,
+    length_m: &Vector3<f64>,
+    cn_q: f64,
+    cy_r: f64,
+    omega: &Vector3<f64>,
+) -> Vector3<f64> {
+    let k = 0.25 * density_kg_m3 * airspeed_m_s * area_m2;
+    Vector3::new(0.0, k * length_m.z * cy_r * omega.z, -k * length_m.y * cn_q * omega.y)
+}
+
 impl AeroModel for ConstantAero {
     fn evaluate(&self, input: &AeroInput) -> AeroSample {
         let q_s = input.dynamic_pressure_pa * self.reference_area_m2;
