@@ -206,7 +206,7 @@ impl TableAero {
     /// The model with its rate derivatives about `station_m` (m aft of the
     /// nose tip), moved to the current CG at every evaluation. The table must
     /// give `cn_q` (the transfer of Cm_q needs CN_q at the reference) and, in a
-    /// six-component table, `cy_r`; an axisymmetric table without `cnr` (and
+    /// six-component table, `cy_r` and `cnr` (or its default); an axisymmetric table without `cnr` (and
     /// with no `cnr` default, `cnr_default_given` false) flies Cn_r = Cm_q and
     /// CY_r = CN_q by symmetry. Errors name `aerodynamics.damping_reference_m`.
     pub fn with_damping_reference(mut self, station_m: f64, cnr_default_given: bool) -> SdpsResult<Self> {
@@ -231,13 +231,13 @@ impl TableAero {
             ));
         }
         let axisymmetric = t.force_set != ForceSet::WindAxes;
-        if !axisymmetric && !t.has(Coef::CyR) {
+        if !axisymmetric && !(t.has(Coef::CyR) && (t.has(Coef::Cnr) || cnr_default_given)) {
             return Err(SdpsError::invalid(
                 KEY,
                 station_m,
                 format!(
-                    "a six-component table with a 'cy_r' column ({} has none): its yaw pair does not follow from \
-                     the pitch pair",
+                    "a six-component table with 'cy_r' and 'cnr' columns ({} lacks one): its yaw pair does not \
+                     follow from the pitch pair",
                     t.source.display()
                 ),
             ));

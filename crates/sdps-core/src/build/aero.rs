@@ -12,11 +12,18 @@
 //!
 //! The table is an explicit override of the components' estimate. The choice is
 //! reported in the flight's summary ([`AeroSources`]), with the defaults it assumed.
+//!
+//! Rate derivatives (docs/models/aero-rates.md): a table's cmq, cnr, cn_q, cy_r
+//! are about `aerodynamics.damping_reference_m` when the case gives it (moved to
+//! the current CG in flight), else about the current CG as they are (the summary
+//! says so). An estimate's are about the dry CG ([`Reference::cg_station_m`]):
+//! once the estimate gives `cn_q` they are moved from there
+//! ([`estimate_damping_reference_m`]).
 
 use super::parts::vehicle_parts;
 use crate::aero::{
-    estimate_table, AeroTable, CoefficientScale, ComponentSurface, DragOverride, Estimate, EstimateGrid, Reference,
-    TableAero,
+    estimate_table, AeroTable, Coef, CoefficientScale, ComponentSurface, DragOverride, Estimate, EstimateGrid,
+    Reference, TableAero,
 };
 use crate::case::derived::{reference_area_m2, reference_lengths_m};
 use crate::case::{AeroConfig, Case};
@@ -33,7 +40,13 @@ pub struct FlownAero {
     pub model: Box<dyn AeroModel>,
     pub sources: AeroSources,
     pub assumptions: Vec<String>,
+    /// The pitch and yaw axes that have no aerodynamic damping although the
+    /// aerodynamics has a static moment to damp, each with why (no derivative,
+    /// zero at every node, a zero damping scale): for the "undamped" warning.
+    pub undamped_axes: Vec<String>,
 }
+
+const DAMPING_REFERENCE_KEY: &str = "aerodynamics.damping_reference_m";
 
 /// Aerodynamics model.
 pub fn aerodynamics(case: &Case) -> SdpsResult<Box<dyn AeroModel>> {
@@ -41,17 +54,21 @@ pub fn aerodynamics(case: &Case) -> SdpsResult<Box<dyn AeroModel>> {
 }
 
 /// The damping derivatives' sources: from the model's table when it has the
-/// column, else the case's constant, else none (undamped about that axis).
-fn damping_source(case: &Case, table: Option<(&AeroTable, &'static str)>, assumptions: &mut Vec<String>) -> String {
+/// column, else the case's constant, else none (undamped about that axis);
+/// the yaw damping of a model that flies the pitch pair in yaw is the pitch
+/// damping's source.
+fn damping_source(case: &Case, table: Option<(&TableAero, &'static str)>, assumptions: &mut Vec<String>) -> String {
     let a = &case.aerodynamics;
-    let mut per = Vec::new();
+    let yaw_from_pitch = table.is_some_and(|(m, _)| m.damping_reference.as_ref().is_some_and(|r| r.yaw_from_pitch));
+    let mut per: Vec<(&str, &str)> = Vec::new();
     for (name, coef, constant, axis) in [
-        ("clp", crate::aero::Coef::Clp, a.clp, "roll"),
-        ("cmq", crate::aero::Coef::Cmq, a.cmq, "pitch"),
-        ("cnr", crate::aero::Coef::Cnr, a.cnr, "yaw"),
+        ("clp", Coef::Clp, a.clp, "roll"),
+        ("cmq", Coef::Cmq, a.cmq, "pitch"),
+        ("cnr", Coef::Cnr, a.cnr, "yaw"),
     ] {
         let source = match table {
-            Some((t, word)) if t.has(coef) => word,
+            _ if name == "cnr" && yaw_from_pitch => per[1].1,
+            Some((m, word)) if m.table.has(coef) => word,
             _ if constant.is_some() => SOURCE_CONSTANT,
             _ => {
                 assumptions.push(format!(
@@ -125,11 +142,22 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
                     "aerodynamics.table: {file} gives the drag only (no cn, cn_alpha_per_rad or cl column):                      describe the vehicle as [[vehicle.components]] to estimate its normal force and CP,                      or give aerodynamics.cn_alpha_per_rad and aerodynamics.cp_station_m"
                 )));
             }
+            if let Some(station) = a.damping_reference_m {
+                return Err(SdpsError::invalid(
+                    DAMPING_REFERENCE_KEY,
+                    station,
+                    format!(
+                        "no value with the drag-only table {file}: the damping is estimated from the components, \
+                         about their own reference"
+                    ),
+                ));
+            }
             // The drag from the table, the rest from the components.
             let estimate = estimated_aerodynamics(case)?;
             assumptions.extend(estimate_assumptions(case));
-            let rest = table_aero(estimate.table);
-            let damping = damping_source(case, Some((&rest.table, SOURCE_COMPONENTS)), &mut assumptions);
+            let rest = estimate_rates(case, table_aero(estimate.table), &mut assumptions)?;
+            let damping = damping_source(case, Some((&rest, SOURCE_COMPONENTS)), &mut assumptions);
+            let undamped_axes = undamped_axes(case, Some(&rest));
             return Ok(FlownAero {
                 model: Box::new(DragOverride { drag, rest }),
                 sources: AeroSources {
@@ -141,8 +169,10 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
                     damping,
                 },
                 assumptions,
+                undamped_axes,
             });
         }
+        let drag = table_rates(case, drag, &mut assumptions)?;
         let t = &drag.table;
         let normal = if drag.table_has_normal_force() {
             SOURCE_TABLE
@@ -156,7 +186,8 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
         } else {
             SOURCE_NONE
         };
-        let damping = damping_source(case, Some((t, SOURCE_TABLE)), &mut assumptions);
+        let damping = damping_source(case, Some((&drag, SOURCE_TABLE)), &mut assumptions);
+        let undamped_axes = undamped_axes(case, Some(&drag));
         return Ok(FlownAero {
             model: Box::new(drag),
             sources: AeroSources {
@@ -168,13 +199,15 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
                 damping,
             },
             assumptions,
+            undamped_axes,
         });
     }
     if a.geometry.is_some() || (a.cd.is_none() && has_components) {
         let estimate = estimated_aerodynamics(case)?;
         assumptions.extend(estimate_assumptions(case));
-        let model = table_aero(estimate.table);
-        let damping = damping_source(case, Some((&model.table, estimate_word)), &mut assumptions);
+        let model = estimate_rates(case, table_aero(estimate.table), &mut assumptions)?;
+        let damping = damping_source(case, Some((&model, estimate_word)), &mut assumptions);
+        let undamped_axes = undamped_axes(case, Some(&model));
         return Ok(FlownAero {
             model: Box::new(model),
             sources: AeroSources {
@@ -186,6 +219,7 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
                 damping,
             },
             assumptions,
+            undamped_axes,
         });
     }
     // Constant coefficients: the normal-force slope acts as lift and side-force slope.
@@ -213,7 +247,124 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
             damping: damping_word,
         },
         assumptions,
+        undamped_axes: undamped_axes(case, None),
     })
+}
+
+/// A case's table with its rate derivatives about `aerodynamics.damping_reference_m`
+/// when the case gives it; otherwise the summary says they are taken about the
+/// current CG.
+fn table_rates(case: &Case, model: TableAero, assumptions: &mut Vec<String>) -> SdpsResult<TableAero> {
+    let a = &case.aerodynamics;
+    if let Some(station) = a.damping_reference_m {
+        if !model.table.has(Coef::Cmq) && a.cmq.is_none() {
+            return Err(SdpsError::invalid(
+                DAMPING_REFERENCE_KEY,
+                station,
+                "a table with a 'cmq' column, or aerodynamics.cmq: there is no pitch damping to move to the CG",
+            ));
+        }
+        return model.with_damping_reference(station, a.cnr.is_some());
+    }
+    if model.table_has_rate_derivatives_about_a_point() {
+        let columns: Vec<&str> = [Coef::Cmq, Coef::Cnr, Coef::CnQ, Coef::CyR]
+            .into_iter()
+            .filter(|c| model.table.has(*c))
+            .map(Coef::name)
+            .collect();
+        assumptions.push(format!(
+            "{DAMPING_REFERENCE_KEY}: not given: the table's {} taken about the current CG, wherever it moves",
+            match columns.len() {
+                1 => format!("{} is", columns[0]),
+                _ => format!("{} are", columns.join(", ")),
+            }
+        ));
+    }
+    Ok(model)
+}
+
+/// The station an estimate's rate derivatives are about: the dry CG the
+/// estimator takes them about ([`Reference::cg_station_m`]), once the estimate
+/// gives `cn_q` (without it the transfer of Cm_q is not defined); `None`
+/// before that. This is where the estimator's reference CG reaches the flight.
+pub fn estimate_damping_reference_m(case: &Case, estimate: &AeroTable) -> SdpsResult<Option<f64>> {
+    if estimate.has(Coef::CnQ) {
+        Ok(Some(dry_cg_station_m(case)?))
+    } else {
+        Ok(None)
+    }
+}
+
+/// An estimate with its rate derivatives moved from the dry CG, or, while it
+/// gives no `cn_q`, taken about the current CG (and the summary says so).
+fn estimate_rates(case: &Case, model: TableAero, assumptions: &mut Vec<String>) -> SdpsResult<TableAero> {
+    if let Some(station) = estimate_damping_reference_m(case, &model.table)? {
+        return model.with_damping_reference(station, case.aerodynamics.cnr.is_some());
+    }
+    if model.table_has_rate_derivatives_about_a_point() {
+        let key = if case.aerodynamics.geometry.is_some() {
+            "aerodynamics.geometry"
+        } else {
+            "vehicle.components"
+        };
+        assumptions.push(format!(
+            "{key}: the estimated damping is about the dry CG ({:.3} m aft of the tip) and taken about the current \
+             CG, wherever it moves",
+            dry_cg_station_m(case)?
+        ));
+    }
+    Ok(model)
+}
+
+/// The pitch and yaw axes without aerodynamic damping although the
+/// aerodynamics has a static moment for it to damp (a normal force away from
+/// the CG), each with why. `model`: the table whose damping flies (`None`:
+/// constant coefficients). A derivative moved from a reference point damps
+/// wherever its moment or its rate force is nonzero.
+fn undamped_axes(case: &Case, model: Option<&TableAero>) -> Vec<String> {
+    let a = &case.aerodynamics;
+    let constant_slope = a.cn_alpha_per_rad.unwrap_or(0.0) != 0.0;
+    let static_moment = match model {
+        Some(m) => m.table_has_normal_force() || constant_slope,
+        None => constant_slope && a.cp_station_m.is_some(),
+    };
+    if !static_moment {
+        return Vec::new();
+    }
+    if a.scale.damping == 0.0 {
+        return vec![
+            "pitch (aerodynamics.scale.damping = 0)".into(),
+            "yaw (aerodynamics.scale.damping = 0)".into(),
+        ];
+    }
+    let reference = model.and_then(|m| m.damping_reference.as_ref());
+    // Largest magnitude of an axis's derivative: the table's column, else the constant.
+    let largest = |coef: Coef, constant: Option<f64>| -> Option<f64> {
+        model.and_then(|m| m.table.max_abs(coef)).or(constant.map(f64::abs))
+    };
+    let mut out = Vec::new();
+    for (axis, moment, force, constant) in [
+        ("pitch", Coef::Cmq, Coef::CnQ, a.cmq),
+        ("yaw", Coef::Cnr, Coef::CyR, a.cnr),
+    ] {
+        let (moment, force) = match reference {
+            Some(r) if r.yaw_from_pitch && axis == "yaw" => (Coef::Cmq, Coef::CnQ),
+            _ => (moment, force),
+        };
+        let constant = if moment == Coef::Cmq { a.cmq } else { constant };
+        let name = moment.name();
+        match largest(moment, constant) {
+            None => out.push(format!("{axis} (no {name})")),
+            Some(m) if m == 0.0 => {
+                let moved = reference.is_some() && model.and_then(|t| t.table.max_abs(force)).unwrap_or(0.0) > 0.0;
+                if !moved {
+                    out.push(format!("{axis} ({name} is zero everywhere)"));
+                }
+            }
+            Some(_) => {}
+        }
+    }
+    out
 }
 
 /// The defaults an estimate from the components assumes: the roughness of

@@ -86,7 +86,8 @@ impl Case {
 /// Warnings about the case itself: no propellant, a curve file whose
 /// propellant the case replaces, an undamped axis of a table, keys the motor
 /// kind does not use (see [`crate::flight::warnings`]).
-fn case_warnings(case: &Case, motor: Option<&Motor>, aero: &crate::flight::AeroSources) -> Vec<FlightWarning> {
+fn case_warnings(case: &Case, motor: Option<&Motor>, flown: &FlownAero) -> Vec<FlightWarning> {
+    let aero = &flown.sources;
     let mut out = Vec::new();
     let mut warn = |code: &str, message: String| {
         out.push(FlightWarning {
@@ -122,6 +123,15 @@ fn case_warnings(case: &Case, motor: Option<&Motor>, aero: &crate::flight::AeroS
             format!(
                 "the aerodynamics has no damping for some axes ({}): the vehicle is undamped there",
                 aero.damping
+            ),
+        );
+    } else if !flown.undamped_axes.is_empty() {
+        // Also constant coefficients, damping columns that are zero, a zero damping scale.
+        warn(
+            "undamped",
+            format!(
+                "the aerodynamics has a static moment but no damping in {}: the vehicle is undamped there",
+                flown.undamped_axes.join(", ")
             ),
         );
     }
@@ -405,7 +415,7 @@ impl FlightSetup {
         let s = &case.simulation;
         let aero = flown_aerodynamics(case)?;
         let motor = motor(case)?;
-        let warnings = case_warnings(case, motor.as_ref(), &aero.sources);
+        let warnings = case_warnings(case, motor.as_ref(), &aero);
         let mut assumptions = aero.assumptions;
         assumptions.extend(motor_assumptions(case, motor.as_ref())?);
         Ok(FlightSetup {

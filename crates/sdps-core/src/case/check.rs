@@ -277,6 +277,20 @@ impl Case {
                 require_finite(&format!("aerodynamics.{name}"), v)?;
             }
         }
+        if let Some(station) = a.damping_reference_m {
+            const KEY: &str = "aerodynamics.damping_reference_m";
+            if a.table.is_none() {
+                return Err(SdpsError::invalid(
+                    KEY,
+                    station,
+                    "only with aerodynamics.table (it is the reference point of a table's rate derivatives)",
+                ));
+            }
+            match self.vehicle.length_m {
+                Some(length) => require_in_range(KEY, station, 0.0, length, "m (a station on the body)")?,
+                None => require_non_negative(KEY, station)?,
+            };
+        }
         if let Some(l) = a.reference_lengths_m {
             for (i, v) in l.iter().enumerate() {
                 require_positive(&format!("aerodynamics.reference_lengths_m[{i}]"), *v)?;

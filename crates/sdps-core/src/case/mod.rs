@@ -289,6 +289,12 @@ pub struct AeroConfig {
     pub cmq: Option<f64>,
     #[serde(default)]
     pub cnr: Option<f64>,
+    /// Station of the point the table's rate derivatives (cmq, cnr, cn_q, cy_r and
+    /// the constants cmq, cnr) are about, m aft of the nose tip: the flight moves
+    /// them to the current CG (docs/models/aero-rates.md). Default: they are taken
+    /// about the current CG as they are.
+    #[serde(default)]
+    pub damping_reference_m: Option<f64>,
     /// Reference lengths for roll, pitch and yaw moments, m (default: the reference diameter).
     #[serde(default)]
     pub reference_lengths_m: Option<[f64; 3]>,
