@@ -355,7 +355,7 @@ fn undamped_axes(case: &Case, model: Option<&TableAero>) -> Vec<String> {
         let name = moment.name();
         match largest(moment, constant) {
             None => out.push(format!("{axis} (no {name})")),
-            Some(m) if m == 0.0 => {
+            Some(0.0) => {
                 let moved = reference.is_some() && model.and_then(|t| t.table.max_abs(force)).unwrap_or(0.0) > 0.0;
                 if !moved {
                     out.push(format!("{axis} ({name} is zero everywhere)"));
