@@ -90,7 +90,11 @@ fn model(t: AeroTable) -> TableAero {
 /// The surfaces as a Mach-only table: the normal force as `cn_alpha_per_rad`,
 /// the rate pair about REFERENCE_M.
 fn slope_column_table() -> String {
-    let (cmq, cn_q) = rate_derivatives_about(REFERENCE_M);
+    slope_column_table_about(REFERENCE_M)
+}
+
+fn slope_column_table_about(station_m: f64) -> String {
+    let (cmq, cn_q) = rate_derivatives_about(station_m);
     let (a0, cp) = (a0(), cp_m());
     format!(
         "mach,cd,cn_alpha_per_rad,cp_station_m,cmq,cn_q\n0,0.4,{a0},{cp},{cmq},{cn_q}\n2,0.5,{a0},{cp},{cmq},{cn_q}\n"
@@ -459,6 +463,33 @@ fn in_flight_the_damping_follows_the_moving_cg() {
     assert!(checked > 100, "{checked} rows");
     assert!(cg_max - cg_min > 0.1, "the CG moved only {cg_min}..{cg_max} m");
     assert!(discriminating > checked / 2, "{discriminating} of {checked}");
+}
+
+#[test]
+fn the_flight_does_not_depend_on_the_point_the_table_is_written_about() {
+    // The same surfaces tabulated about 2.0 m and about 3.0 m, each with its
+    // reference: the physics is the same, only the bookkeeping point differs.
+    let apogee = |station_m: f64| {
+        let path = temp_file(
+            &format!("surfaces-{station_m}.csv"),
+            &slope_column_table_about(station_m),
+        );
+        let mut aero = toml::Table::new();
+        aero.insert("table".into(), path.to_string_lossy().into_owned().into());
+        aero.insert("damping_reference_m".into(), station_m.into());
+        setup(&vehicle_with(aero))
+            .unwrap()
+            .run(false)
+            .summary
+            .apogee_agl_m
+            .unwrap()
+    };
+    let (a, b) = (apogee(2.0), apogee(3.0));
+    println!("apogee {a:.6} m (table about 2.0 m) vs {b:.6} m (about 3.0 m)");
+    // The two tables differ only by rounding, which can change the adaptive
+    // step sequence; its effect is bounded by the local tolerance (rtol 1e-8),
+    // so 1e-7 (measured: ~1e-12 in this 12 m/s crosswind).
+    assert!((a - b).abs() < 1e-7 * a, "{a} vs {b}");
 }
 
 #[test]
