@@ -33,7 +33,7 @@
 //! the quasi-steady point-surface model (Etkin & Reid, *Dynamics of Flight*,
 //! 3rd ed., 1996, §5.9; Niskanen 2009 §3.3), see [`transfer_rate_derivatives`].
 
-use super::grid::{Grid, GridAxis, ALPHA, MACH, MAX_VALUES, THRUST};
+use super::grid::{ALPHA, MACH, MAX_VALUES, THRUST};
 use super::table::{AeroTable, Coef, ForceSet};
 use crate::dynamics::models::{
     body_force_from_coefficients, damping_moment, rate_force, AeroInput, AeroModel, AeroSample,
@@ -91,10 +91,12 @@ pub struct TableAero {
 pub enum NormalForceSlope {
     /// The table's `cn_alpha_per_rad` column at the current point.
     Column,
-    /// The table's CN at its nonzero alpha node nearest zero over that angle,
-    /// precomputed on the table's Mach and motor-state nodes at zero sideslip
-    /// (one value per node: interpolating it is interpolating the table).
-    Tabulated(Grid),
+    /// The table's CN at its nonzero alpha node nearest zero over that angle
+    /// at zero sideslip, precomputed for every node at its Mach and motor
+    /// state and carried as a derived value of the flown table (this index
+    /// among its values): interpolated in the same pass as the coefficients,
+    /// it equals the slope of the interpolated table.
+    Tabulated(usize),
     /// A constant (the case's `aerodynamics.cn_alpha_per_rad`).
     Constant(f64),
 }
@@ -137,10 +139,11 @@ pub fn transfer_rate_derivatives(moment: f64, force: f64, slope_per_rad: f64, of
 impl NormalForceSlope {
     /// The slope a table's rate terms are moved with: its `cn_alpha_per_rad`
     /// column, else its CN at its first nonzero alpha node over that angle,
-    /// else `constant_per_rad`.
-    pub fn of_table(table: &AeroTable, constant_per_rad: f64) -> Self {
+    /// else `constant_per_rad`. The tabulated slope needs a derived value in
+    /// the table: the table to fly is returned with it.
+    pub fn of_table(table: &AeroTable, constant_per_rad: f64) -> SdpsResult<(Self, Option<AeroTable>)> {
         if table.has(Coef::CnAlpha) {
-            return NormalForceSlope::Column;
+            return Ok((NormalForceSlope::Column, None));
         }
         let has_normal = match table.force_set {
             ForceSet::AxialNormal => table.has(Coef::Cn),
@@ -154,46 +157,32 @@ impl NormalForceSlope {
             .filter(|a| *a < 0.0)
             .reduce(f64::max));
         let Some(alpha_deg) = alpha_deg.filter(|_| has_normal) else {
-            return NormalForceSlope::Constant(constant_per_rad);
+            return Ok((NormalForceSlope::Constant(constant_per_rad), None));
         };
-        let axes: Vec<GridAxis> = [MACH, THRUST]
-            .iter()
-            .filter_map(|k| table.grid.axis(*k).cloned())
-            .collect();
-        let mach = table.axis_nodes(MACH);
-        let thrust = table.axis_nodes(THRUST);
-        let (mach, thrust) = (
-            if mach.is_empty() { &[0.0][..] } else { mach },
-            if thrust.is_empty() { &[0.0][..] } else { thrust },
-        );
         let (sa, ca) = alpha_deg.to_radians().sin_cos();
         let mut v = [0.0; MAX_VALUES];
-        let mut data = Vec::with_capacity(mach.len() * thrust.len());
-        // Node-major with the last axis fastest: Mach, then the motor state.
-        for &m in mach {
-            for &f in thrust {
-                table.eval(&[m, alpha_deg, 0.0, f], &mut v);
+        let slopes: Vec<f64> = (0..table.grid.node_count())
+            .map(|node| {
+                let p = table.node_point(node);
+                table.eval(&[p[MACH], alpha_deg, 0.0, p[THRUST]], &mut v);
                 let cn = match table.force_set {
                     ForceSet::AxialNormal => table.get(&v, Coef::Cn).unwrap_or(0.0),
                     // Body normal force at zero sideslip: CN = CL cos a + CD sin a (N09 eq. 3.1).
                     _ => table.get(&v, Coef::Cl).unwrap_or(0.0) * ca + table.get(&v, Coef::Cd).unwrap_or(0.0) * sa,
                 };
-                data.push(cn / alpha_deg.to_radians());
-            }
-        }
-        NormalForceSlope::Tabulated(Grid::new(axes, 1, data))
+                cn / alpha_deg.to_radians()
+            })
+            .collect();
+        let (flown, index) = table.with_derived_value(&slopes)?;
+        Ok((NormalForceSlope::Tabulated(index), Some(flown)))
     }
 
     /// The slope at the current Mach and motor state, per rad.
     #[inline]
-    fn at(&self, table: &AeroTable, v: &[f64; MAX_VALUES], input: &AeroInput) -> f64 {
+    fn at(&self, table: &AeroTable, v: &[f64; MAX_VALUES]) -> f64 {
         match self {
             NormalForceSlope::Column => table.get(v, Coef::CnAlpha).unwrap_or(0.0),
-            NormalForceSlope::Tabulated(grid) => {
-                let mut out = [0.0; MAX_VALUES];
-                grid.eval(&[input.mach, 0.0, 0.0, input.thrust_fraction.max(0.0)], &mut out);
-                out[0]
-            }
+            NormalForceSlope::Tabulated(index) => v[*index],
             NormalForceSlope::Constant(c) => *c,
         }
     }
@@ -243,9 +232,13 @@ impl TableAero {
             ));
         }
         let yaw_from_pitch = axisymmetric && !t.has(Coef::Cnr) && !t.has(Coef::CyR) && !cnr_default_given;
+        let (slope, flown) = NormalForceSlope::of_table(t, self.cn_alpha_default_per_rad)?;
+        if let Some(flown) = flown {
+            self.table = flown;
+        }
         self.damping_reference = Some(DampingReference {
             station_m,
-            slope: NormalForceSlope::of_table(t, self.cn_alpha_default_per_rad),
+            slope,
             yaw_from_pitch,
         });
         Ok(self)
@@ -277,7 +270,7 @@ impl TableAero {
         };
         let l = &self.reference_length_m;
         if let Some(r) = &self.damping_reference {
-            let a0 = r.slope.at(t, v, input);
+            let a0 = r.slope.at(t, v);
             let offset_m = -input.cg_body_m.x - r.station_m;
             (cm_q, cn_q) = transfer_rate_derivatives(cm_q, cn_q, a0, offset_m / l.y);
             (cn_r, cy_r) = transfer_rate_derivatives(cn_r, cy_r, a0, offset_m / l.z);

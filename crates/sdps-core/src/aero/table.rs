@@ -514,6 +514,40 @@ impl AeroTable {
         self.grid.axis(kind).map(|a| a.nodes.as_slice()).unwrap_or(&[])
     }
 
+    /// The query point (mach, alpha_deg, beta_deg, thrust_fraction) of a node
+    /// (0 along the axes the table does not vary on).
+    pub fn node_point(&self, node: usize) -> [f64; AXES] {
+        let g = &self.grid;
+        let mut point = [0.0; AXES];
+        let mut rest = node;
+        for (a, axis) in g.axes.iter().enumerate() {
+            let stride: usize = g.axes[a + 1..].iter().map(|x| x.nodes.len()).product();
+            point[axis.kind] = axis.nodes[rest / stride];
+            rest %= stride;
+        }
+        point
+    }
+
+    /// The table with one more value per node that is not a coefficient (no
+    /// column, not written out): a quantity derived from the table that the
+    /// model interpolates in the same pass as the coefficients. Returns the
+    /// new table and the index of the value among those of [`AeroTable::eval`].
+    pub fn with_derived_value(&self, per_node: &[f64]) -> SdpsResult<(AeroTable, usize)> {
+        let g = &self.grid;
+        let (w, nodes) = (g.width, g.node_count());
+        if w + 1 > MAX_VALUES || per_node.len() != nodes {
+            return Err(header_error(&self.source, "too many coefficient columns"));
+        }
+        let mut data = Vec::with_capacity(nodes * (w + 1));
+        for (n, extra) in per_node.iter().enumerate() {
+            data.extend_from_slice(&g.data[n * w..(n + 1) * w]);
+            data.push(*extra);
+        }
+        let mut table = self.clone();
+        table.grid = Grid::new(g.axes.clone(), w + 1, data);
+        Ok((table, w))
+    }
+
     /// Largest magnitude of a coefficient over the nodes (`None`: not in the table).
     pub fn max_abs(&self, c: Coef) -> Option<f64> {
         let i = self.slot[c as usize]?;
