@@ -151,11 +151,9 @@ impl NormalForceSlope {
         };
         // The nonzero alpha node nearest zero (a positive one first).
         let alphas = table.axis_nodes(ALPHA);
-        let alpha_deg = alphas.iter().copied().filter(|a| *a > 0.0).reduce(f64::min).or(alphas
-            .iter()
-            .copied()
-            .filter(|a| *a < 0.0)
-            .reduce(f64::max));
+        let positive = alphas.iter().copied().filter(|a| *a > 0.0).reduce(f64::min);
+        let negative = alphas.iter().copied().filter(|a| *a < 0.0).reduce(f64::max);
+        let alpha_deg = positive.or(negative);
         let Some(alpha_deg) = alpha_deg.filter(|_| has_normal) else {
             return Ok((NormalForceSlope::Constant(constant_per_rad), None));
         };
@@ -194,10 +192,13 @@ impl TableAero {
 
     /// The model with its rate derivatives about `station_m` (m aft of the
     /// nose tip), moved to the current CG at every evaluation. The table must
-    /// give `cn_q` (the transfer of Cm_q needs CN_q at the reference) and, in a
-    /// six-component table, `cy_r` and `cnr` (or its default); an axisymmetric table without `cnr` (and
-    /// with no `cnr` default, `cnr_default_given` false) flies Cn_r = Cm_q and
-    /// CY_r = CN_q by symmetry. Errors name `aerodynamics.damping_reference_m`.
+    /// give `cn_q` (the transfer of Cm_q needs CN_q at the reference) and, in
+    /// a six-component table, `cy_r` and `cnr` (or its default). An
+    /// axisymmetric table without `cnr` and `cy_r` (and no `cnr` default:
+    /// `cnr_default_given` false) flies Cn_r = Cm_q and CY_r = CN_q by
+    /// symmetry. Where the slope comes from the table's CN, the flown table
+    /// gains it as a derived value ([`NormalForceSlope::Tabulated`]). Errors
+    /// name `aerodynamics.damping_reference_m`.
     pub fn with_damping_reference(mut self, station_m: f64, cnr_default_given: bool) -> SdpsResult<Self> {
         const KEY: &str = "aerodynamics.damping_reference_m";
         let t = &self.table;
