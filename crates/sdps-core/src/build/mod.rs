@@ -25,7 +25,7 @@ use crate::error::{SdpsError, SdpsResult};
 use crate::flight::history::PadFrame;
 use crate::flight::hybrid::HybridPropulsion;
 use crate::flight::motor::{BurnPhase, CurveMotor, Motor};
-use crate::flight::{DeployTrigger, Flight, FlightSetup, FlightWarning, FreeStart, Parachute, Rail, Start};
+use crate::flight::{DeployTrigger, Flight, FlightSetup, FlightWarning, FreeStart, Parachute, Rail, RailGuides, Start};
 use crate::integrate::IntegratorSettings;
 use crate::propulsion::curve::ThrustCurve;
 use nalgebra::Vector3;
@@ -79,6 +79,8 @@ impl Case {
         self.validate_recovery()?;
         // Components last: their propellant is checked against the motor section.
         vehicle_parts(self)?;
+        // The rail guides after them: the vehicle's aft end may come from the components.
+        rail_guides(self)?;
         self.validate_simulation()
     }
 }
@@ -279,6 +281,63 @@ pub fn vehicle_length_m(case: &Case) -> f64 {
     })
 }
 
+/// The rail guides of `[launch.rail]`, checked: both stations or neither, the
+/// forward guide ahead of the aft one, the aft one at most at the vehicle's
+/// aft end ([`vehicle_length_m`]), and the forward one on the rail at the start.
+pub fn rail_guides(case: &Case) -> SdpsResult<Option<RailGuides>> {
+    let Some(rail) = &case.launch.rail else {
+        return Ok(None);
+    };
+    let (fore, aft) = match (rail.fore_guide_station_m, rail.aft_guide_station_m) {
+        (None, None) => return Ok(None),
+        (Some(f), Some(a)) => (f, a),
+        (Some(f), None) => {
+            return Err(SdpsError::invalid(
+                "launch.rail.fore_guide_station_m",
+                f,
+                "given together with launch.rail.aft_guide_station_m",
+            ))
+        }
+        (None, Some(a)) => {
+            return Err(SdpsError::invalid(
+                "launch.rail.aft_guide_station_m",
+                a,
+                "given together with launch.rail.fore_guide_station_m",
+            ))
+        }
+    };
+    let aft_end = vehicle_length_m(case);
+    if !(fore.is_finite() && fore >= 0.0) {
+        return Err(SdpsError::invalid(
+            "launch.rail.fore_guide_station_m",
+            fore,
+            "a station of 0 m (the nose tip) or more",
+        ));
+    }
+    if !(aft.is_finite() && aft > fore && aft <= aft_end) {
+        return Err(SdpsError::invalid(
+            "launch.rail.aft_guide_station_m",
+            aft,
+            format!("a station aft of the forward guide ({fore} m) and at most the vehicle's aft end ({aft_end} m)"),
+        ));
+    }
+    if rail.length_m <= aft_end - fore {
+        return Err(SdpsError::invalid(
+            "launch.rail.length_m",
+            rail.length_m,
+            format!(
+                "more than the {:.6} m from the vehicle's aft end to its forward guide (the rail's length from its foot)",
+                aft_end - fore
+            ),
+        ));
+    }
+    Ok(Some(RailGuides {
+        fore_station_m: fore,
+        aft_station_m: aft,
+        aft_end_station_m: aft_end,
+    }))
+}
+
 /// Station → body-axis position on the axis.
 pub(crate) fn on_axis(station_m: f64) -> Vector3<f64> {
     Vector3::new(-station_m, 0.0, 0.0)
@@ -430,6 +489,7 @@ impl FlightSetup {
                     length_m: r.length_m,
                     elevation_deg: r.elevation_deg,
                     azimuth_deg: r.azimuth_deg,
+                    guides: rail_guides(case)?,
                 }),
                 (None, None) => {
                     return Err(SdpsError::Config(

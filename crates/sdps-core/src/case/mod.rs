@@ -82,17 +82,30 @@ pub struct LaunchConfig {
     pub rail: Option<RailConfig>,
 }
 
-/// The launch rail: the vehicle slides along it until its aft end leaves the rail.
+/// The launch rail: the vehicle slides along it until its aft end leaves the
+/// rail, or, given the rail guides' stations, until the forward guide leaves,
+/// then pivots about the aft guide until that one leaves (the tip-off;
+/// docs/models/launch-rail.md).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RailConfig {
-    /// Length of travel along the rail until the vehicle is free, m.
+    /// Without guide stations: the travel along the rail until the vehicle is
+    /// free, m. With them: the rail's length from its foot, where the
+    /// vehicle's aft end rests, m.
     pub length_m: f64,
     /// Rail elevation above the horizontal, deg (90 = vertical).
     pub elevation_deg: f64,
     /// Direction the rail points, deg clockwise from true north.
     #[serde(default)]
     pub azimuth_deg: f64,
+    /// Station of the forward rail guide (a button, or a lug's forward end), m
+    /// aft of the nose tip; given with `aft_guide_station_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fore_guide_station_m: Option<f64>,
+    /// Station of the aft rail guide (a button, or a lug's aft end), m aft of
+    /// the nose tip: aft of the forward guide, at most the vehicle's aft end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aft_guide_station_m: Option<f64>,
 }
 
 /// A free-flight initial state.

@@ -1,4 +1,5 @@
-//! The events of a flight that the runner locates on the state (rail exit,
+//! The events of a flight that the runner locates on the state (the forward
+//! rail guide leaving the rail, rail exit,
 //! apogee, an altitude deployment, ground impact, a hybrid's burnout and liquid
 //! runout). Time events (ignition, a curve's burnout, timed deployments) are
 //! stepped to exactly instead; see [`super::runner`].
@@ -6,9 +7,14 @@
 /// A state event located on the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FlightEvent {
-    /// The aft end of the vehicle leaves the rail.
+    /// The forward rail guide leaves the rail (a rail with guides): the tip-off
+    /// about the aft guide begins.
+    ForeGuideExit,
+    /// The vehicle leaves the rail: its aft guide, or its aft end on a rail
+    /// without guides.
     RailExit,
-    /// The vehicle, having moved up the rail, slides back to its foot.
+    /// The vehicle, having moved up the rail, slides back to its foot, or in
+    /// the tip-off back until the forward guide would meet the rail again.
     FellBackOnRail,
     /// The vertical speed relative to the Earth falls through zero.
     Apogee,
@@ -26,6 +32,7 @@ impl FlightEvent {
     /// The name recorded in the flight's events and history.
     pub fn name(self) -> &'static str {
         match self {
+            FlightEvent::ForeGuideExit => "fore_guide_exit",
             FlightEvent::RailExit => "rail_exit",
             FlightEvent::FellBackOnRail => "fell_back_on_rail",
             FlightEvent::Apogee => "apogee",

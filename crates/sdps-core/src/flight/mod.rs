@@ -1,5 +1,6 @@
 //! Flies a [`FlightSetup`]: the runner with its phases and events
-//! ([`runner`]), the rail and descent constraints ([`constraints`]), the motors
+//! ([`runner`]), the rail and descent constraints ([`constraints`]), the
+//! tip-off about the aft rail guide ([`tipoff`]), the motors
 //! as the dynamics sees them ([`motor`], [`hybrid`]), the recorder
 //! ([`history`]) and the [`summary`]. This room knows nothing of the case file:
 //! [`crate::build`] turns a case into a [`FlightSetup`].
@@ -12,6 +13,7 @@ pub mod motor;
 pub mod recovery;
 mod runner;
 pub mod summary;
+pub mod tipoff;
 pub mod warnings;
 
 pub use events::FlightEvent;
@@ -37,12 +39,54 @@ pub enum Start {
 /// The launch rail.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rail {
-    /// Travel along the rail until the vehicle is free, m.
+    /// Without guides: the travel along the rail until the vehicle is free, m.
+    /// With guides: the rail's length from its foot, where the vehicle's aft
+    /// end rests (as OpenRocket and RocketPy read "rail length"), m.
     pub length_m: f64,
     /// Elevation above the horizontal, deg.
     pub elevation_deg: f64,
     /// Direction it points, deg clockwise from true north.
     pub azimuth_deg: f64,
+    /// The rail guides (buttons or lugs): with them the vehicle slides until
+    /// the forward guide leaves, pivots about the aft guide until that one
+    /// leaves too (the tip-off, [`tipoff`]), then flies free. Without them it
+    /// slides `length_m` and flies free.
+    pub guides: Option<RailGuides>,
+}
+
+/// Where the rail guides hold the vehicle, stations in m aft of the nose tip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailGuides {
+    /// The forward guide (its forward end for a lug), m.
+    pub fore_station_m: f64,
+    /// The aft guide (its aft end for a lug), m.
+    pub aft_station_m: f64,
+    /// The vehicle's aft end, which rests on the rail's foot at the start, m.
+    pub aft_end_station_m: f64,
+}
+
+impl Rail {
+    /// Travel along the rail at which the vehicle stops sliding: the forward
+    /// guide leaves with guides, L - (aft end - fore) (RocketPy's
+    /// `Flight.effective_1rl`, rocketpy/simulation/flight.py: the rail length
+    /// less the distance from the nozzle, at the rail's foot, to the upper
+    /// button); the whole length without, m.
+    pub fn slide_travel_m(&self) -> f64 {
+        match self.guides {
+            Some(g) => self.length_m - (g.aft_end_station_m - g.fore_station_m),
+            None => self.length_m,
+        }
+    }
+
+    /// Travel along the rail at which the aft guide leaves it, L - (aft end -
+    /// aft) (RocketPy's `Flight.effective_2rl`, the same for the lower button),
+    /// m; the whole length without guides.
+    pub fn exit_travel_m(&self) -> f64 {
+        match self.guides {
+            Some(g) => self.length_m - (g.aft_end_station_m - g.aft_station_m),
+            None => self.length_m,
+        }
+    }
 }
 
 /// A free-flight initial state.
@@ -64,6 +108,14 @@ impl Start {
         match self {
             Start::Rail(r) => r.length_m,
             Start::Free(_) => 0.0,
+        }
+    }
+
+    /// The rail guides, when the flight starts on a rail that has them.
+    pub fn rail_guides(&self) -> Option<RailGuides> {
+        match self {
+            Start::Rail(r) => r.guides,
+            Start::Free(_) => None,
         }
     }
 }

@@ -1,5 +1,6 @@
-//! The flight loop: phases (rail, powered, coast, under canopy), events
-//! (rail exit, burnout, apogee, deployments, ground impact, maximum time),
+//! The flight loop: phases (rail, tip-off, powered, coast, under canopy),
+//! events (the forward guide leaving the rail, rail exit, burnout, apogee,
+//! deployments, ground impact, maximum time),
 //! the recorder and the summary's extremes.
 //!
 //! Discontinuities at known times (ignition, burnout, thrust-curve points,
@@ -15,9 +16,10 @@ use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
 use super::recovery::DeployTrigger;
 use super::summary::{Deployment, EndReason, Event, Summary};
+use super::tipoff::{self, TipOffSystem};
 use super::warnings;
-use super::Start;
 use super::{Flight, FlightSetup};
+use super::{RailGuides, Start};
 use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
 use crate::dynamics::models::{NoAero, NoThrust, Propulsion};
 use crate::dynamics::state::RIGID_BODY_STATES;
@@ -102,7 +104,10 @@ impl FlightSetup {
 /// Which equations are being integrated.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Mode {
+    /// Sliding along the rail, every guide on it.
     Rail,
+    /// The forward guide off the rail, pivoting about the aft one.
+    TipOff,
     Free,
     Descent,
 }
@@ -128,6 +133,10 @@ struct Runner<'a> {
     hybrid: Option<HybridPropulsion>,
     rail_start_ecef: Vector3<f64>,
     rail_dir_ecef: Vector3<f64>,
+    /// The rail guides, when the rail has them.
+    guides: Option<RailGuides>,
+    /// The tip-off's start, once the forward guide has left the rail.
+    tip_off: Option<TipOffStart>,
     next_output_s: f64,
     /// The model's evaluation at the end of the last step (see `SixDof::last_evaluation`).
     last_eval: Cell<Option<Evaluation>>,
@@ -137,6 +146,17 @@ struct Runner<'a> {
     max_rail_travel_m: f64,
     /// Extremes for the warnings.
     tracked: warnings::Tracked,
+}
+
+/// What the tip-off keeps from its start.
+#[derive(Clone, Copy, Debug)]
+struct TipOffStart {
+    /// The aft guide's position then, Earth-fixed, m.
+    guide_origin_ecef_m: Vector3<f64>,
+    /// The aft guide in body axes from the nose tip (on the axis), m.
+    guide_body_m: Vector3<f64>,
+    /// The body axis then, Earth-fixed.
+    axis_ecef: Vector3<f64>,
 }
 
 impl<'a> Runner<'a> {
@@ -178,6 +198,8 @@ impl<'a> Runner<'a> {
             hybrid: setup.motor.as_ref().and_then(Motor::hybrid).cloned(),
             rail_start_ecef,
             rail_dir_ecef,
+            guides: setup.start.rail_guides(),
+            tip_off: None,
             next_output_s: 0.0,
             last_eval: Cell::new(None),
             last_tracked_s: 0.0,
@@ -205,6 +227,7 @@ impl<'a> Runner<'a> {
         match self.mode {
             Mode::Free => self.six().evaluate(t, y, dy),
             Mode::Rail => self.rail_system().evaluate(t, y, dy),
+            Mode::TipOff => self.tip_off_system().evaluate(t, y, dy),
             Mode::Descent => self.descent_system().evaluate(t, y, dy),
         }
     }
@@ -214,6 +237,27 @@ impl<'a> Runner<'a> {
             six: self.six(),
             direction_ecef: self.rail_dir_ecef,
             start_ecef_m: self.rail_start_ecef,
+        }
+    }
+
+    fn tip_off_system(&self) -> TipOffSystem<'_> {
+        let start = self.tip_off.expect("the tip-off has started");
+        TipOffSystem {
+            six: self.six(),
+            direction_ecef: self.rail_dir_ecef,
+            guide_origin_ecef_m: start.guide_origin_ecef_m,
+            guide_body_m: start.guide_body_m,
+        }
+    }
+
+    /// Travel along the rail at which the present sliding or pivoting phase
+    /// ends (the forward guide leaving in the slide with guides, the aft guide
+    /// leaving in the tip-off), measured as `event_values` measures it, m.
+    fn phase_end_travel_m(&self) -> f64 {
+        match (&self.setup.start, self.mode) {
+            (Start::Rail(rail), Mode::Rail) => rail.slide_travel_m(),
+            (Start::Rail(rail), Mode::TipOff) => rail.exit_travel_m() - rail.slide_travel_m(),
+            _ => 0.0,
         }
     }
 
@@ -232,7 +276,8 @@ impl<'a> Runner<'a> {
 
     fn phase(&self, t: f64) -> Phase {
         match self.mode {
-            Mode::Rail => Phase::Rail,
+            // The aft guide is still on the rail during the tip-off.
+            Mode::Rail | Mode::TipOff => Phase::Rail,
             Mode::Descent => Phase::UnderCanopy,
             Mode::Free => {
                 let burning = self.setup.motor.as_ref().is_some_and(|m| {
@@ -361,13 +406,15 @@ impl<'a> Runner<'a> {
         }
     }
 
-    /// Event functions at the end of a step: (rail travel - length, up speed, height above ground).
+    /// Event functions at the end of a step: (travel - the phase's end travel,
+    /// up speed, height above ground). The travel is the CG's along the rail in
+    /// the slide, and the aft guide's since the forward one left in the tip-off.
     fn event_values(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         let e = self.evaluation_at(t, y);
-        let travel = if self.mode == Mode::Rail {
-            self.rail_system().travel(t, y).0 - self.setup.start.rail_length_m()
-        } else {
-            0.0
+        let travel = match self.mode {
+            Mode::Rail => self.rail_system().travel(t, y).0 - self.phase_end_travel_m(),
+            Mode::TipOff => self.tip_off_system().guide_travel(t, y, &e).0 - self.phase_end_travel_m(),
+            Mode::Free | Mode::Descent => 0.0,
         };
         (
             travel,
@@ -459,7 +506,7 @@ impl<'a> Runner<'a> {
         let mut prev_events = self.event_values(t, &y);
         let reason = loop {
             if t >= setup.max_time_s - 1e-12 {
-                break if self.mode == Mode::Rail {
+                break if matches!(self.mode, Mode::Rail | Mode::TipOff) {
                     EndReason::StayedOnRail
                 } else {
                     EndReason::MaxTime
@@ -470,6 +517,7 @@ impl<'a> Runner<'a> {
             let step = match self.mode {
                 Mode::Free => integ.step(&mut self.six(), &mut t, &mut y, t_stop),
                 Mode::Rail => integ.step(&mut self.rail_system(), &mut t, &mut y, t_stop),
+                Mode::TipOff => integ.step(&mut self.tip_off_system(), &mut t, &mut y, t_stop),
                 Mode::Descent => integ.step(&mut self.descent_system(), &mut t, &mut y, t_stop),
             };
             if let Err(e) = step {
@@ -517,7 +565,7 @@ impl<'a> Runner<'a> {
             };
             match self.mode {
                 Mode::Rail => {
-                    let length = setup.start.rail_length_m();
+                    let length = self.phase_end_travel_m();
                     if travel0 < 0.0 && travel1 >= 0.0 {
                         let rail = self.rail_system();
                         let h = integ.locate_event(
@@ -526,7 +574,12 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(h.map(|h| h.t), FlightEvent::RailExit);
+                        let event = if self.guides.is_some() {
+                            FlightEvent::ForeGuideExit
+                        } else {
+                            FlightEvent::RailExit
+                        };
+                        consider(h.map(|h| h.t), event);
                     }
                     // A vehicle that moved up the rail and slides back to its foot
                     // (a vehicle resting at the foot wobbles by round-off only).
@@ -539,6 +592,30 @@ impl<'a> Runner<'a> {
                             EVENT_TOL_S,
                             &mut scratch,
                         );
+                        consider(h.map(|h| h.t), FlightEvent::FellBackOnRail);
+                    }
+                }
+                Mode::TipOff => {
+                    // The aft guide leaves the rail, or slides back until the
+                    // forward one would meet the rail again: the flight ends
+                    // there as a vehicle that fell back on the rail.
+                    let length = self.phase_end_travel_m();
+                    let tip = self.tip_off_system();
+                    let guide_travel = |tt: f64, yy: &[f64]| {
+                        let e = tip.six.evaluate(tt, yy, None);
+                        tip.guide_travel(tt, yy, &e).0
+                    };
+                    if travel0 < 0.0 && travel1 >= 0.0 {
+                        let h = integ.locate_event(
+                            |tt, yy| guide_travel(tt, yy) - length,
+                            Direction::Rising,
+                            EVENT_TOL_S,
+                            &mut scratch,
+                        );
+                        consider(h.map(|h| h.t), FlightEvent::RailExit);
+                    }
+                    if falls(travel0 + length, travel1 + length) {
+                        let h = integ.locate_event(guide_travel, Direction::Falling, EVENT_TOL_S, &mut scratch);
                         consider(h.map(|h| h.t), FlightEvent::FellBackOnRail);
                     }
                 }
@@ -685,7 +762,41 @@ impl<'a> Runner<'a> {
     /// Handles a located state event; returns the end reason when the flight ends.
     fn handle_state_event(&mut self, event: FlightEvent, t: f64, y: &[f64]) -> Option<EndReason> {
         match event {
+            FlightEvent::ForeGuideExit => {
+                let (_, speed) = self.rail_system().travel(t, y);
+                self.summary.fore_guide_exit_time_s = Some(t);
+                self.summary.fore_guide_exit_speed_m_s = Some(speed);
+                let e = self.evaluate(t, y, None);
+                let guides = self.guides.expect("a forward guide exit needs the rail guides");
+                let guide_body_m = Vector3::new(-guides.aft_station_m, 0.0, 0.0);
+                let tip = TipOffSystem {
+                    six: self.six(),
+                    direction_ecef: self.rail_dir_ecef,
+                    guide_origin_ecef_m: Vector3::zeros(),
+                    guide_body_m,
+                };
+                let earth = &self.setup.env.earth;
+                self.tip_off = Some(TipOffStart {
+                    guide_origin_ecef_m: tip.guide_state(t, y, &e.mass.cg_body_m).0,
+                    guide_body_m,
+                    axis_ecef: tipoff::body_axis_ecef(earth, t, y),
+                });
+                self.mode = Mode::TipOff;
+                self.event(FlightEvent::ForeGuideExit.name(), t, y);
+            }
             FlightEvent::RailExit => {
+                if let (Mode::TipOff, Some(start)) = (self.mode, self.tip_off) {
+                    // Pitch and yaw rate relative to the Earth, and the angle the
+                    // body axis turned through since the forward guide left.
+                    let earth = &self.setup.env.earth;
+                    let rates = tipoff::rates_relative_to_earth(earth, t, y);
+                    let axis = tipoff::body_axis_ecef(earth, t, y);
+                    let turned = axis.cross(&start.axis_ecef).norm().atan2(axis.dot(&start.axis_ecef));
+                    self.summary.tip_off_rate_deg_s = Some(rates.y.hypot(rates.z).to_degrees());
+                    self.summary.tip_off_attitude_change_deg = Some(turned.to_degrees());
+                }
+                // The CG's speed along the rail (its speed, but for the tip-off's
+                // small motion across the rail).
                 let (_, speed) = self.rail_system().travel(t, y);
                 self.summary.rail_exit_time_s = Some(t);
                 self.summary.rail_exit_speed_m_s = Some(speed);

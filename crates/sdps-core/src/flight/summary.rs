@@ -85,8 +85,19 @@ pub struct AeroSources {
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Summary {
     pub name: String,
+    /// When the vehicle leaves the rail (its aft guide, or its aft end on a rail
+    /// without guides) and its speed along the rail then.
     pub rail_exit_time_s: Option<f64>,
     pub rail_exit_speed_m_s: Option<f64>,
+    /// When the forward rail guide leaves the rail and the speed then (a rail
+    /// with guides only; the tip-off runs from here to the rail exit).
+    pub fore_guide_exit_time_s: Option<f64>,
+    pub fore_guide_exit_speed_m_s: Option<f64>,
+    /// Pitch and yaw rate relative to the Earth at rail exit after a tip-off,
+    /// sqrt(q^2 + r^2), deg/s.
+    pub tip_off_rate_deg_s: Option<f64>,
+    /// Angle the body axis turned through during the tip-off, deg.
+    pub tip_off_attitude_change_deg: Option<f64>,
     pub burnout_time_s: Option<f64>,
     pub burnout_speed_m_s: Option<f64>,
     pub burnout_altitude_agl_m: Option<f64>,

@@ -1,0 +1,200 @@
+//! The tip-off: the phase between the forward rail guide leaving the rail and
+//! the aft one leaving it (docs/models/launch-rail.md).
+//!
+//! The aft guide G, a point on the body axis at `guide_body_m`, runs along the
+//! rail's line (through its position when the forward guide left, direction u,
+//! both fixed to the rotating Earth); the body is otherwise free: it slides
+//! along the rail and turns about G in pitch, yaw and roll under gravity,
+//! thrust and aerodynamics. The guide is frictionless, so the rail acts on the
+//! body only by a force F at G perpendicular to u, F = lambda_1 n_1 + lambda_2 n_2
+//! (n_1, n_2 Earth-fixed unit vectors across the rail). With d the vector from
+//! the CG to G (body axes), m the mass and I the inertia tensor about the CG:
+//!
+//!   m a = m a_free + F,    I w_dot = I w_dot_free + d x F
+//!
+//! (a_free, w_dot_free: the free 6-DOF accelerations of [`SixDof`]). The guide's
+//! inertial acceleration is a_G = a + C (w_dot x d + w x (w x d)), and its
+//! acceleration relative to the Earth a_G,rel = a_G - 2 W x v_G,rel - W x (W x r_G)
+//! (W the Earth's rotation). Keeping the guide on its line while it starts on it
+//! at rest across it asks n_j . a_G,rel = 0 (j = 1, 2), which is linear in lambda:
+//!
+//!   sum_k A_jk lambda_k = -b_j,
+//!   A_jk = n_j . n_k / m + (d x n_j)^T I^-1 (d x n_k),   b_j = n_j . a_G,rel,free
+//!
+//! (n_j in body axes on the right). A is the inverse effective mass of the
+//! guide across the rail: symmetric and positive definite, so the 2 x 2 system
+//! always has its one solution. This is the standard Lagrange-multiplier form
+//! of a rigid body with a point held on a line (the constraint force from the
+//! acceleration-level constraint, as in Shabana, Dynamics of Multibody
+//! Systems). Neglected: the motion of the CG through
+//! the structure as propellant burns, in the guide's kinematics (its velocity
+//! across the rail is that speed times the tilt, micrometres over a tip-off).
+
+use crate::dynamics::earth_frame::EarthFrame;
+use crate::dynamics::eom::{Evaluation, SixDof};
+use crate::dynamics::state::{self, IDX_RATES, RIGID_BODY_STATES};
+use crate::env::earth;
+use crate::error::SdpsResult;
+use crate::integrate::OdeSystem;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// The tip-off constraint around the 6-DOF model.
+pub struct TipOffSystem<'a> {
+    pub six: SixDof<'a>,
+    /// Rail direction u (toward the vehicle's nose), Earth-fixed axes (ECEF, or
+    /// the flat Earth's NED).
+    pub direction_ecef: Vector3<f64>,
+    /// The aft guide's position when the forward guide left the rail: a point
+    /// of the line it runs along, Earth-fixed, m.
+    pub guide_origin_ecef_m: Vector3<f64>,
+    /// The aft guide in body axes from the nose tip, m (on the axis: (-station, 0, 0)).
+    pub guide_body_m: Vector3<f64>,
+}
+
+/// Rotation Earth-fixed -> inertial at time t and the Earth's rotation vector
+/// (identity and zero for the flat, non-rotating Earth).
+pub fn earth_axes(earth_frame: &EarthFrame, t: f64) -> (Matrix3<f64>, Vector3<f64>) {
+    match *earth_frame {
+        EarthFrame::Round { omega_rad_s, .. } => (
+            earth::eci_to_ecef(t, omega_rad_s).transpose(),
+            earth::earth_rotation_vector(omega_rad_s),
+        ),
+        EarthFrame::Flat { .. } => (Matrix3::identity(), Vector3::zeros()),
+    }
+}
+
+/// Rotation body -> inertial of the state y.
+fn inertial_from_body(y: &[f64]) -> Matrix3<f64> {
+    let q = state::raw_quaternion(y);
+    UnitQuaternion::new_unchecked(q / q.norm())
+        .to_rotation_matrix()
+        .into_inner()
+}
+
+/// The body's angular rate relative to the Earth, body axes, rad/s.
+pub fn rates_relative_to_earth(earth_frame: &EarthFrame, t: f64, y: &[f64]) -> Vector3<f64> {
+    let (inertial_from_ecef, w) = earth_axes(earth_frame, t);
+    state::rates(y) - inertial_from_body(y).transpose() * (inertial_from_ecef * w)
+}
+
+/// The body's x axis (toward the nose) in Earth-fixed axes.
+pub fn body_axis_ecef(earth_frame: &EarthFrame, t: f64, y: &[f64]) -> Vector3<f64> {
+    let (inertial_from_ecef, _) = earth_axes(earth_frame, t);
+    inertial_from_ecef.transpose() * inertial_from_body(y) * Vector3::x()
+}
+
+/// Two Earth-fixed unit vectors across the rail direction u, orthogonal to it
+/// and to each other.
+pub fn across_rail(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    // The coordinate axis least aligned with u keeps the cross product well conditioned.
+    let a = u.abs();
+    let helper = if a.x <= a.y && a.x <= a.z {
+        Vector3::x()
+    } else if a.y <= a.z {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let n1 = u.cross(&helper).normalize();
+    (n1, u.cross(&n1).normalize())
+}
+
+impl TipOffSystem<'_> {
+    /// Position (Earth-fixed) and Earth-relative velocity of the aft guide, for
+    /// the CG at `cg_body_m` (body axes from the nose tip).
+    pub fn guide_state(&self, t: f64, y: &[f64], cg_body_m: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let (inertial_from_ecef, w) = earth_axes(&self.six.env.earth, t);
+        let ecef_from_inertial = inertial_from_ecef.transpose();
+        let c = inertial_from_body(y);
+        let d = self.guide_body_m - cg_body_m;
+        let r_i = state::position(y) + c * d;
+        let v_i = state::velocity(y) + c * state::rates(y).cross(&d);
+        let r_e = ecef_from_inertial * r_i;
+        // v_rel = C (v_i - W x r_i) = C v_i - W x r_e (C turns about W).
+        (r_e, ecef_from_inertial * v_i - w.cross(&r_e))
+    }
+
+    /// The aft guide's travel along the rail since the tip-off began and its
+    /// rate, from an evaluation at (t, y), m and m/s.
+    pub fn guide_travel(&self, t: f64, y: &[f64], e: &Evaluation) -> (f64, f64) {
+        let (r_e, v_e) = self.guide_state(t, y, &e.mass.cg_body_m);
+        let u = self.direction_ecef;
+        ((r_e - self.guide_origin_ecef_m).dot(&u), v_e.dot(&u))
+    }
+
+    /// Distance of the aft guide from its line, m (zero but for the
+    /// integration's error: a check of the constraint).
+    pub fn guide_offset_m(&self, t: f64, y: &[f64], e: &Evaluation) -> f64 {
+        let (r_e, _) = self.guide_state(t, y, &e.mass.cg_body_m);
+        let rel = r_e - self.guide_origin_ecef_m;
+        (rel - rel.dot(&self.direction_ecef) * self.direction_ecef).norm()
+    }
+
+    /// The rail's force on the aft guide, body axes, N, given the free
+    /// evaluation at (t, y): the solution of the 2 x 2 system of the module docs.
+    pub fn constraint_force_body_n(&self, t: f64, y: &[f64], free: &Evaluation) -> Vector3<f64> {
+        let (inertial_from_ecef, w) = earth_axes(&self.six.env.earth, t);
+        let ecef_from_inertial = inertial_from_ecef.transpose();
+        let c = free.inertial_from_body;
+        let m = free.mass.mass_kg;
+        let inertia_inv = free
+            .mass
+            .inertia_kg_m2
+            .try_inverse()
+            .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
+        let omega = free.omega_body_rad_s;
+        let d = self.guide_body_m - free.mass.cg_body_m;
+        let (r_g, v_g) = self.guide_state(t, y, &free.mass.cg_body_m);
+        // The guide's acceleration without the rail, inertial, then relative to the Earth.
+        let a_g_i = free.acceleration_inertial_m_s2
+            + c * (free.omega_dot_body_rad_s2.cross(&d) + omega.cross(&omega.cross(&d)));
+        let a_g_rel = ecef_from_inertial * a_g_i - 2.0 * w.cross(&v_g) - w.cross(&w.cross(&r_g));
+        let (n1, n2) = across_rail(&self.direction_ecef);
+        let body_from_ecef = c.transpose() * inertial_from_ecef;
+        let nb = [body_from_ecef * n1, body_from_ecef * n2];
+        let arm = [d.cross(&nb[0]), d.cross(&nb[1])];
+        let a = |j: usize, k: usize| nb[j].dot(&nb[k]) / m + arm[j].dot(&(inertia_inv * arm[k]));
+        let (a00, a01, a11) = (a(0, 0), a(0, 1), a(1, 1));
+        let (b0, b1) = (n1.dot(&a_g_rel), n2.dot(&a_g_rel));
+        // Cramer's rule on the symmetric positive-definite 2 x 2 system A lambda = -b.
+        let det = a00 * a11 - a01 * a01;
+        let lambda0 = (-b0 * a11 + b1 * a01) / det;
+        let lambda1 = (-b1 * a00 + b0 * a01) / det;
+        lambda0 * nb[0] + lambda1 * nb[1]
+    }
+
+    /// Evaluates the constrained model; writes dy/dt when given.
+    pub fn evaluate(&self, t: f64, y: &[f64], dydt: Option<&mut [f64]>) -> Evaluation {
+        let mut scratch = [0.0; RIGID_BODY_STATES + 32];
+        let n = y.len();
+        let mut eval = self.six.evaluate(t, y, Some(&mut scratch[..n]));
+        let force_b = self.constraint_force_body_n(t, y, &eval);
+        let m = eval.mass.mass_kg;
+        let d = self.guide_body_m - eval.mass.cg_body_m;
+        let inertia_inv = eval
+            .mass
+            .inertia_kg_m2
+            .try_inverse()
+            .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
+        eval.acceleration_inertial_m_s2 += eval.inertial_from_body * force_b / m;
+        eval.omega_dot_body_rad_s2 += inertia_inv * d.cross(&force_b);
+        // An accelerometer at the CG feels the rail's push too.
+        eval.specific_force_body_m_s2 += force_b / m;
+        if let Some(dy) = dydt {
+            dy.copy_from_slice(&scratch[..n]);
+            dy[3..6].copy_from_slice(eval.acceleration_inertial_m_s2.as_slice());
+            dy[IDX_RATES..IDX_RATES + 3].copy_from_slice(eval.omega_dot_body_rad_s2.as_slice());
+        }
+        eval
+    }
+}
+
+impl OdeSystem for TipOffSystem<'_> {
+    fn derivative(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> SdpsResult<()> {
+        let e = self.evaluate(t, y, Some(dydt));
+        if let Some(cache) = self.six.last_evaluation {
+            cache.set(Some(e));
+        }
+        Ok(())
+    }
+}
