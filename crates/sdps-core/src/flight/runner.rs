@@ -137,6 +137,9 @@ struct Runner<'a> {
     guides: Option<RailGuides>,
     /// The tip-off's start, once the forward guide has left the rail.
     tip_off: Option<TipOffStart>,
+    /// The CG's station at the start, m: with guides the structure's travel
+    /// up the rail is the CG's less the CG's forward motion through it.
+    start_cg_station_m: f64,
     next_output_s: f64,
     /// The model's evaluation at the end of the last step (see `SixDof::last_evaluation`).
     last_eval: Cell<Option<Evaluation>>,
@@ -200,6 +203,7 @@ impl<'a> Runner<'a> {
             rail_dir_ecef,
             guides: setup.start.rail_guides(),
             tip_off: None,
+            start_cg_station_m: 0.0,
             next_output_s: 0.0,
             last_eval: Cell::new(None),
             last_tracked_s: 0.0,
@@ -258,6 +262,18 @@ impl<'a> Runner<'a> {
             (Start::Rail(rail), Mode::Rail) => rail.slide_travel_m(),
             (Start::Rail(rail), Mode::TipOff) => rail.exit_travel_m() - rail.slide_travel_m(),
             _ => 0.0,
+        }
+    }
+
+    /// Travel up the rail in the slide, m: the CG's without guides (as it has
+    /// always been), the structure's (so the guides') with them, for which
+    /// `cg_station_m` gives the CG's present station.
+    fn slide_travel_m(&self, t: f64, y: &[f64], cg_station_m: impl FnOnce() -> f64) -> f64 {
+        let travel = self.rail_system().travel(t, y).0;
+        if self.guides.is_some() {
+            travel + cg_station_m() - self.start_cg_station_m
+        } else {
+            travel
         }
     }
 
@@ -412,8 +428,8 @@ impl<'a> Runner<'a> {
     fn event_values(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         let e = self.evaluation_at(t, y);
         let travel = match self.mode {
-            Mode::Rail => self.rail_system().travel(t, y).0 - self.phase_end_travel_m(),
-            Mode::TipOff => self.tip_off_system().guide_travel(t, y, &e).0 - self.phase_end_travel_m(),
+            Mode::Rail => self.slide_travel_m(t, y, || e.mass.cg_station_m()) - self.phase_end_travel_m(),
+            Mode::TipOff => self.tip_off_system().guide_travel_m(t, y, &e) - self.phase_end_travel_m(),
             Mode::Free | Mode::Descent => 0.0,
         };
         (
@@ -503,6 +519,7 @@ impl<'a> Runner<'a> {
             self.history.push(r);
             self.next_output_s = setup.output_step_s;
         }
+        self.start_cg_station_m = self.evaluate(t, &y, None).mass.cg_station_m();
         let mut prev_events = self.event_values(t, &y);
         let reason = loop {
             if t >= setup.max_time_s - 1e-12 {
@@ -567,9 +584,11 @@ impl<'a> Runner<'a> {
                 Mode::Rail => {
                     let length = self.phase_end_travel_m();
                     if travel0 < 0.0 && travel1 >= 0.0 {
-                        let rail = self.rail_system();
                         let h = integ.locate_event(
-                            |tt, yy| rail.travel(tt, yy).0 - length,
+                            |tt, yy| {
+                                let cg = || self.six().evaluate(tt, yy, None).mass.cg_station_m();
+                                self.slide_travel_m(tt, yy, cg) - length
+                            },
                             Direction::Rising,
                             EVENT_TOL_S,
                             &mut scratch,
@@ -603,7 +622,7 @@ impl<'a> Runner<'a> {
                     let tip = self.tip_off_system();
                     let guide_travel = |tt: f64, yy: &[f64]| {
                         let e = tip.six.evaluate(tt, yy, None);
-                        tip.guide_travel(tt, yy, &e).0
+                        tip.guide_travel_m(tt, yy, &e)
                     };
                     if travel0 < 0.0 && travel1 >= 0.0 {
                         let h = integ.locate_event(
@@ -777,7 +796,7 @@ impl<'a> Runner<'a> {
                 };
                 let earth = &self.setup.env.earth;
                 self.tip_off = Some(TipOffStart {
-                    guide_origin_ecef_m: tip.guide_state(t, y, &e.mass.cg_body_m).0,
+                    guide_origin_ecef_m: tip.guide_state(t, y, &e.mass.cg_body_m, &Vector3::zeros()).0,
                     guide_body_m,
                     axis_ecef: tipoff::body_axis_ecef(earth, t, y),
                 });
@@ -785,16 +804,7 @@ impl<'a> Runner<'a> {
                 self.event(FlightEvent::ForeGuideExit.name(), t, y);
             }
             FlightEvent::RailExit => {
-                if let (Mode::TipOff, Some(start)) = (self.mode, self.tip_off) {
-                    // Pitch and yaw rate relative to the Earth, and the angle the
-                    // body axis turned through since the forward guide left.
-                    let earth = &self.setup.env.earth;
-                    let rates = tipoff::rates_relative_to_earth(earth, t, y);
-                    let axis = tipoff::body_axis_ecef(earth, t, y);
-                    let turned = axis.cross(&start.axis_ecef).norm().atan2(axis.dot(&start.axis_ecef));
-                    self.summary.tip_off_rate_deg_s = Some(rates.y.hypot(rates.z).to_degrees());
-                    self.summary.tip_off_attitude_change_deg = Some(turned.to_degrees());
-                }
+                self.record_tip_off_end(t, y);
                 // The CG's speed along the rail (its speed, but for the tip-off's
                 // small motion across the rail).
                 let (_, speed) = self.rail_system().travel(t, y);
@@ -836,6 +846,7 @@ impl<'a> Runner<'a> {
                 self.deploy_due(t, y);
             }
             FlightEvent::FellBackOnRail => {
+                self.record_tip_off_end(t, y);
                 self.event(FlightEvent::FellBackOnRail.name(), t, y);
                 return Some(EndReason::FellBackOnRail);
             }
@@ -851,6 +862,22 @@ impl<'a> Runner<'a> {
             }
         }
         None
+    }
+
+    /// At the end of a tip-off (the rail exit, or sliding back), the pitch and
+    /// yaw rate relative to the Earth and the angle the body axis turned
+    /// through since the forward guide left.
+    fn record_tip_off_end(&mut self, t: f64, y: &[f64]) {
+        let (Mode::TipOff, Some(start)) = (self.mode, self.tip_off) else {
+            return;
+        };
+        let earth = &self.setup.env.earth;
+        let rates = tipoff::rates_relative_to_earth(earth, t, y);
+        let axis = tipoff::body_axis_ecef(earth, t, y);
+        let turned = axis.cross(&start.axis_ecef).norm().atan2(axis.dot(&start.axis_ecef));
+        self.summary.tip_off_rate_deg_s = Some(rates.y.hypot(rates.z).to_degrees());
+        self.summary.tip_off_attitude_change_deg = Some(turned.to_degrees());
+        self.tracked.tip_off_end_time_s = Some(t);
     }
 
     /// Handles events at a scheduled time; returns true when something changed.

@@ -93,8 +93,8 @@ pub struct Summary {
     /// with guides only; the tip-off runs from here to the rail exit).
     pub fore_guide_exit_time_s: Option<f64>,
     pub fore_guide_exit_speed_m_s: Option<f64>,
-    /// Pitch and yaw rate relative to the Earth at rail exit after a tip-off,
-    /// sqrt(q^2 + r^2), deg/s.
+    /// Pitch and yaw rate relative to the Earth, sqrt(q^2 + r^2), at the end of
+    /// the tip-off (the rail exit, or a slide back to the forward guide), deg/s.
     pub tip_off_rate_deg_s: Option<f64>,
     /// Angle the body axis turned through during the tip-off, deg.
     pub tip_off_attitude_change_deg: Option<f64>,

@@ -12,6 +12,7 @@
 //! | `fast_deployment` | a parachute opens above 50 m/s | opening shock beyond what typical recovery hardware takes |
 //! | `high_acceleration` | above 30 g | beyond a typical rating of avionics and structure |
 //! | `outside_aero_table` | any time outside the table | the coefficients were held at the table's edge |
+//! | `large_tip_off` | the body turned more than 1 deg about the aft rail guide during the tip-off | the tip-off leaves out the body's contact with the rail: 1 deg moves the body ~14 mm at 0.8 m from the guide, more than a button's standoff, so a real body would have touched the rail (a typical tip-off turns it by a few hundredths of a degree) |
 //!
 //! Warnings from the case itself (no propellant, a curve whose propellant the
 //! case replaces, an undamped axis, a key the motor kind does not use) are made
@@ -33,11 +34,13 @@ pub const TUMBLING_ANGLE_OF_ATTACK_DEG: f64 = 90.0;
 pub const MAX_DEPLOYMENT_SPEED_M_S: f64 = 50.0;
 /// Peak acceleration above which a warning is given, in standard gravities.
 pub const MAX_ACCELERATION_G: f64 = 30.0;
+/// Angle the body may turn through during the tip-off before a warning, deg.
+pub const MAX_TIP_OFF_ATTITUDE_CHANGE_DEG: f64 = 1.0;
 /// Standard gravity, m/s^2.
 const G0_M_S2: f64 = 9.80665;
 
 /// Every warning code, in a fixed order (the Monte Carlo table has a column for each).
-pub const WARNING_CODES: [&str; 12] = [
+pub const WARNING_CODES: [&str; 13] = [
     "low_rail_exit_speed",
     "low_static_margin",
     "high_static_margin",
@@ -50,6 +53,7 @@ pub const WARNING_CODES: [&str; 12] = [
     "curve_propellant_replaced",
     "undamped",
     "unused_key",
+    "large_tip_off",
 ];
 
 /// Extremes the runner tracks for the warnings beyond those in the summary.
@@ -61,6 +65,8 @@ pub struct Tracked {
     pub max_ascent_aoa: Option<(f64, f64)>,
     /// Time of the peak acceleration, s.
     pub max_acceleration_time_s: f64,
+    /// When the tip-off ended (rail exit or slide back), s.
+    pub tip_off_end_time_s: Option<f64>,
 }
 
 fn warning(code: &'static str, message: String, time_s: Option<f64>) -> FlightWarning {
@@ -171,6 +177,19 @@ pub fn flight_warnings(s: &Summary, tracked: &Tracked) -> Vec<FlightWarning> {
             format!("peak acceleration {g:.1} g, above {MAX_ACCELERATION_G:.0} g"),
             Some(tracked.max_acceleration_time_s),
         ));
+    }
+    if let Some(turned) = s.tip_off_attitude_change_deg {
+        if turned > MAX_TIP_OFF_ATTITUDE_CHANGE_DEG {
+            out.push(warning(
+                "large_tip_off",
+                format!(
+                    "the body turned {turned:.2} deg about the aft rail guide during the tip-off, above \
+                     {MAX_TIP_OFF_ATTITUDE_CHANGE_DEG:.0} deg: it would have touched the rail, which the model leaves \
+                     out (more speed at the rail's end helps)"
+                ),
+                tracked.tip_off_end_time_s,
+            ));
+        }
     }
     if s.time_outside_aero_table_s > 0.0 {
         out.push(warning(
