@@ -579,3 +579,32 @@ fn the_guide_keys_are_checked() {
         (0.6, 1.4, 1.5)
     );
 }
+
+#[test]
+fn the_tip_off_on_the_rotating_earth_matches_the_flat_one() {
+    // The same rocket on the rotating WGS 84 Earth, its rail leaning north. The
+    // rates are taken relative to the Earth, so the tip-off differs from the flat,
+    // non-rotating Earth's only by the Coriolis force of the climb, 2 W cos(lat)
+    // v ~ 3e-3 m/s^2 toward the west (the centrifugal force is part of the
+    // plumb-line gravity, g0 along the local vertical, in both). The Coriolis force turns the body
+    // like gravity's component across the rail (0.85 m/s^2, toward the north)
+    // but at a right angle to it, so the magnitudes add in quadrature:
+    // (3e-3 / 0.85)^2 / 2 ~ 6e-6. 1e-4 bounds that. Leaving the Earth's rate in
+    // the reported rate (5e-5 rad/s across the axis, 0.15 %) would fail.
+    let flat = Rocket::default().setup().run(false).summary;
+    let round = Rocket {
+        earth: "wgs84",
+        ..Rocket::default()
+    }
+    .setup()
+    .run(false)
+    .summary;
+    let (a, b) = (flat.tip_off_rate_deg_s.unwrap(), round.tip_off_rate_deg_s.unwrap());
+    let (ta, tb) = (
+        flat.tip_off_attitude_change_deg.unwrap(),
+        round.tip_off_attitude_change_deg.unwrap(),
+    );
+    println!("tip-off rate flat {a:.5} deg/s, WGS 84 {b:.5} deg/s; turned {ta:.6} / {tb:.6} deg");
+    assert!((b / a - 1.0).abs() < 1e-4);
+    assert!((tb / ta - 1.0).abs() < 1e-4);
+}

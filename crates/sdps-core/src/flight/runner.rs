@@ -35,6 +35,11 @@ const EVENT_TOL_S: f64 = 1e-6;
 /// back (a vehicle at rest moves by round-off only), m.
 const RAIL_MOVED_M: f64 = 1e-3;
 
+/// How far the aft guide may slide back past where it was when the forward
+/// guide left before the tip-off counts as falling back on the rail, m (a
+/// nanometre: round-off only, but above the zero the tip-off starts at).
+const TIP_OFF_FALL_BACK_MARGIN_M: f64 = 1e-9;
+
 /// Most integrator steps of one flight: an adaptive flight takes a few
 /// thousand, the finest fixed-step study of docs/validation (Euler at 0.2 ms)
 /// 665,000; a million keep a stiff or pathological case to seconds, not hours.
@@ -633,8 +638,17 @@ impl<'a> Runner<'a> {
                         );
                         consider(h.map(|h| h.t), FlightEvent::RailExit);
                     }
-                    if falls(travel0 + length, travel1 + length) {
-                        let h = integ.locate_event(guide_travel, Direction::Falling, EVENT_TOL_S, &mut scratch);
+                    // The guide starts the tip-off at zero travel: the margin puts
+                    // that start on the positive side, so a slide back from the
+                    // very first step is seen too.
+                    let back = |g: f64| g + length + TIP_OFF_FALL_BACK_MARGIN_M;
+                    if falls(back(travel0), back(travel1)) {
+                        let h = integ.locate_event(
+                            |tt, yy| guide_travel(tt, yy) + TIP_OFF_FALL_BACK_MARGIN_M,
+                            Direction::Falling,
+                            EVENT_TOL_S,
+                            &mut scratch,
+                        );
                         consider(h.map(|h| h.t), FlightEvent::FellBackOnRail);
                     }
                 }
