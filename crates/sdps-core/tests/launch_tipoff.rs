@@ -608,3 +608,43 @@ fn the_tip_off_on_the_rotating_earth_matches_the_flat_one() {
     assert!((b / a - 1.0).abs() < 1e-4);
     assert!((tb / ta - 1.0).abs() < 1e-4);
 }
+
+#[test]
+fn guide_exit_travels_are_rocketpys_effective_rail_lengths() {
+    // RocketPy's own test of effective_1rl / effective_2rl (Calisto: a 5.2 m
+    // rail, buttons at +0.082 and -0.618 m and the nozzle at -1.373 m, tail to
+    // nose): 5.2 - 1.455 = 3.745 m and 5.2 - 0.755 = 4.445 m. As stations aft
+    // of a nose tip 1.0 m above RocketPy's origin:
+    let nose = 1.0;
+    let rail = sdps_core::flight::Rail {
+        length_m: 5.2,
+        elevation_deg: 85.0,
+        azimuth_deg: 0.0,
+        guides: Some(sdps_core::flight::RailGuides {
+            fore_station_m: nose - 0.082,
+            aft_station_m: nose + 0.618,
+            aft_end_station_m: nose + 1.373,
+        }),
+    };
+    // Sums of a few decimals: round-off only.
+    assert!((rail.slide_travel_m() - 3.745).abs() < 1e-12);
+    assert!((rail.exit_travel_m() - 4.445).abs() < 1e-12);
+    let bare = sdps_core::flight::Rail { guides: None, ..rail };
+    assert_eq!((bare.slide_travel_m(), bare.exit_travel_m()), (5.2, 5.2));
+}
+
+#[test]
+fn the_directions_across_the_rail_are_orthonormal_to_it() {
+    for u in [
+        Vector3::new(0.0, 0.0, -1.0),
+        Vector3::new(0.087, 0.0, -0.996).normalize(),
+        Vector3::new(0.3, -0.4, 0.5).normalize(),
+        Vector3::new(1.0, 0.0, 0.0),
+    ] {
+        let (n1, n2) = across_rail(&u);
+        for (a, b) in [(n1, u), (n2, u), (n1, n2)] {
+            assert!(a.dot(&b).abs() < 1e-15);
+        }
+        assert!((n1.norm() - 1.0).abs() < 1e-15 && (n2.norm() - 1.0).abs() < 1e-15);
+    }
+}
