@@ -16,7 +16,7 @@ use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
 use super::recovery::DeployTrigger;
 use super::summary::{Deployment, EndReason, Event, Summary};
-use super::tipoff::{self, TipOffSystem};
+use super::tipoff::{TipOffStart, TipOffSystem};
 use super::warnings;
 use super::{Flight, FlightSetup};
 use super::{RailGuides, Start};
@@ -154,17 +154,6 @@ struct Runner<'a> {
     max_rail_travel_m: f64,
     /// Extremes for the warnings.
     tracked: warnings::Tracked,
-}
-
-/// What the tip-off keeps from its start.
-#[derive(Clone, Copy, Debug)]
-struct TipOffStart {
-    /// The aft guide's position then, Earth-fixed, m.
-    guide_origin_ecef_m: Vector3<f64>,
-    /// The aft guide in body axes from the nose tip (on the axis), m.
-    guide_body_m: Vector3<f64>,
-    /// The body axis then, Earth-fixed.
-    axis_ecef: Vector3<f64>,
 }
 
 impl<'a> Runner<'a> {
@@ -428,8 +417,8 @@ impl<'a> Runner<'a> {
     }
 
     /// Event functions at the end of a step: (travel - the phase's end travel,
-    /// up speed, height above ground). The travel is the CG's along the rail in
-    /// the slide, and the aft guide's since the forward one left in the tip-off.
+    /// up speed, height above ground). The travel is `slide_travel_m` in the
+    /// slide, and the aft guide's since the forward one left in the tip-off.
     fn event_values(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         let e = self.evaluation_at(t, y);
         let travel = match self.mode {
@@ -799,21 +788,9 @@ impl<'a> Runner<'a> {
                 let (_, speed) = self.rail_system().travel(t, y);
                 self.summary.fore_guide_exit_time_s = Some(t);
                 self.summary.fore_guide_exit_speed_m_s = Some(speed);
-                let e = self.evaluate(t, y, None);
                 let guides = self.guides.expect("a forward guide exit needs the rail guides");
-                let guide_body_m = Vector3::new(-guides.aft_station_m, 0.0, 0.0);
-                let tip = TipOffSystem {
-                    six: self.six(),
-                    direction_ecef: self.rail_dir_ecef,
-                    guide_origin_ecef_m: Vector3::zeros(),
-                    guide_body_m,
-                };
-                let earth = &self.setup.env.earth;
-                self.tip_off = Some(TipOffStart {
-                    guide_origin_ecef_m: tip.guide_state(t, y, &e.mass.cg_body_m, &Vector3::zeros()).0,
-                    guide_body_m,
-                    axis_ecef: tipoff::body_axis_ecef(earth, t, y),
-                });
+                let start = TipOffStart::at(&self.six(), self.rail_dir_ecef, guides.aft_station_m, t, y);
+                self.tip_off = Some(start);
                 self.mode = Mode::TipOff;
                 self.event(FlightEvent::ForeGuideExit.name(), t, y);
             }
@@ -885,12 +862,9 @@ impl<'a> Runner<'a> {
         let (Mode::TipOff, Some(start)) = (self.mode, self.tip_off) else {
             return;
         };
-        let earth = &self.setup.env.earth;
-        let rates = tipoff::rates_relative_to_earth(earth, t, y);
-        let axis = tipoff::body_axis_ecef(earth, t, y);
-        let turned = axis.cross(&start.axis_ecef).norm().atan2(axis.dot(&start.axis_ecef));
-        self.summary.tip_off_rate_deg_s = Some(rates.y.hypot(rates.z).to_degrees());
-        self.summary.tip_off_attitude_change_deg = Some(turned.to_degrees());
+        let (rate_deg_s, turned_deg) = start.measure(&self.setup.env.earth, t, y);
+        self.summary.tip_off_rate_deg_s = Some(rate_deg_s);
+        self.summary.tip_off_attitude_change_deg = Some(turned_deg);
         self.tracked.tip_off_end_time_s = Some(t);
     }
 

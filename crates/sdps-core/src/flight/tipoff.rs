@@ -115,6 +115,46 @@ pub fn across_rail(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (n1, u.cross(&n1).normalize())
 }
 
+/// What the tip-off keeps from its start (the forward guide leaving the rail).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TipOffStart {
+    /// The aft guide's position then, Earth-fixed, m: a point of its line.
+    pub guide_origin_ecef_m: Vector3<f64>,
+    /// The aft guide in body axes from the nose tip (on the axis), m.
+    pub guide_body_m: Vector3<f64>,
+    /// The body axis then, Earth-fixed.
+    pub axis_ecef: Vector3<f64>,
+}
+
+impl TipOffStart {
+    /// The start at (t, y) for the aft guide at `aft_station_m` and the rail
+    /// direction u (Earth-fixed).
+    pub fn at(six: &SixDof<'_>, direction_ecef: Vector3<f64>, aft_station_m: f64, t: f64, y: &[f64]) -> Self {
+        let guide_body_m = Vector3::new(-aft_station_m, 0.0, 0.0);
+        let e = six.evaluate(t, y, None);
+        let tip = TipOffSystem {
+            six: SixDof { ..*six },
+            direction_ecef,
+            guide_origin_ecef_m: Vector3::zeros(),
+            guide_body_m,
+        };
+        TipOffStart {
+            guide_origin_ecef_m: tip.guide_state(t, y, &e.mass.cg_body_m, &Vector3::zeros()).0,
+            guide_body_m,
+            axis_ecef: body_axis_ecef(&six.env.earth, t, y),
+        }
+    }
+
+    /// At (t, y): the pitch and yaw rate relative to the Earth, sqrt(q^2 + r^2),
+    /// deg/s, and the angle the body axis has turned through since the start, deg.
+    pub fn measure(&self, earth_frame: &EarthFrame, t: f64, y: &[f64]) -> (f64, f64) {
+        let rates = rates_relative_to_earth(earth_frame, t, y);
+        let axis = body_axis_ecef(earth_frame, t, y);
+        let turned = axis.cross(&self.axis_ecef).norm().atan2(axis.dot(&self.axis_ecef));
+        (rates.y.hypot(rates.z).to_degrees(), turned.to_degrees())
+    }
+}
+
 impl TipOffSystem<'_> {
     /// Position (Earth-fixed) and Earth-relative velocity of the aft guide, for
     /// the CG at `cg_body_m` moving through the structure at `cg_rate_body_m_s`
