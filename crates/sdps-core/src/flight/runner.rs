@@ -1,5 +1,6 @@
-//! The flight loop: phases (rail, powered, coast, under canopy), events
-//! (rail exit, burnout, apogee, deployments, ground impact, maximum time),
+//! The flight loop: phases (rail, tip-off, powered, coast, under canopy),
+//! events (the forward guide leaving the rail, rail exit, burnout, apogee,
+//! deployments, ground impact, maximum time),
 //! the recorder and the summary's extremes.
 //!
 //! Discontinuities at known times (ignition, burnout, thrust-curve points,
@@ -15,9 +16,10 @@ use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
 use super::recovery::DeployTrigger;
 use super::summary::{Deployment, EndReason, Event, Summary};
+use super::tipoff::{TipOffStart, TipOffSystem};
 use super::warnings;
-use super::Start;
 use super::{Flight, FlightSetup};
+use super::{RailGuides, Start};
 use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
 use crate::dynamics::models::{NoAero, NoThrust, Propulsion};
 use crate::dynamics::state::RIGID_BODY_STATES;
@@ -32,6 +34,11 @@ const EVENT_TOL_S: f64 = 1e-6;
 /// Travel up the rail beyond which a slide back to its foot counts as falling
 /// back (a vehicle at rest moves by round-off only), m.
 const RAIL_MOVED_M: f64 = 1e-3;
+
+/// How far the aft guide may slide back past where it was when the forward
+/// guide left before the tip-off counts as falling back on the rail, m (a
+/// nanometre: round-off only, but above the zero the tip-off starts at).
+const TIP_OFF_FALL_BACK_MARGIN_M: f64 = 1e-9;
 
 /// Most integrator steps of one flight: an adaptive flight takes a few
 /// thousand, the finest fixed-step study of docs/validation (Euler at 0.2 ms)
@@ -102,7 +109,10 @@ impl FlightSetup {
 /// Which equations are being integrated.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Mode {
+    /// Sliding along the rail, every guide on it.
     Rail,
+    /// The forward guide off the rail, pivoting about the aft one.
+    TipOff,
     Free,
     Descent,
 }
@@ -128,6 +138,13 @@ struct Runner<'a> {
     hybrid: Option<HybridPropulsion>,
     rail_start_ecef: Vector3<f64>,
     rail_dir_ecef: Vector3<f64>,
+    /// The rail guides, when the rail has them.
+    guides: Option<RailGuides>,
+    /// The tip-off's start, once the forward guide has left the rail.
+    tip_off: Option<TipOffStart>,
+    /// The CG's station at the start, m: with guides the structure's travel
+    /// up the rail is the CG's less the CG's forward motion through it.
+    start_cg_station_m: f64,
     next_output_s: f64,
     /// The model's evaluation at the end of the last step (see `SixDof::last_evaluation`).
     last_eval: Cell<Option<Evaluation>>,
@@ -178,6 +195,9 @@ impl<'a> Runner<'a> {
             hybrid: setup.motor.as_ref().and_then(Motor::hybrid).cloned(),
             rail_start_ecef,
             rail_dir_ecef,
+            guides: setup.start.rail_guides(),
+            tip_off: None,
+            start_cg_station_m: 0.0,
             next_output_s: 0.0,
             last_eval: Cell::new(None),
             last_tracked_s: 0.0,
@@ -205,6 +225,7 @@ impl<'a> Runner<'a> {
         match self.mode {
             Mode::Free => self.six().evaluate(t, y, dy),
             Mode::Rail => self.rail_system().evaluate(t, y, dy),
+            Mode::TipOff => self.tip_off_system().evaluate(t, y, dy),
             Mode::Descent => self.descent_system().evaluate(t, y, dy),
         }
     }
@@ -214,6 +235,39 @@ impl<'a> Runner<'a> {
             six: self.six(),
             direction_ecef: self.rail_dir_ecef,
             start_ecef_m: self.rail_start_ecef,
+        }
+    }
+
+    fn tip_off_system(&self) -> TipOffSystem<'_> {
+        let start = self.tip_off.expect("the tip-off has started");
+        TipOffSystem {
+            six: self.six(),
+            direction_ecef: self.rail_dir_ecef,
+            guide_origin_ecef_m: start.guide_origin_ecef_m,
+            guide_body_m: start.guide_body_m,
+        }
+    }
+
+    /// Travel along the rail at which the present sliding or pivoting phase
+    /// ends (the forward guide leaving in the slide with guides, the aft guide
+    /// leaving in the tip-off), measured as `event_values` measures it, m.
+    fn phase_end_travel_m(&self) -> f64 {
+        match (&self.setup.start, self.mode) {
+            (Start::Rail(rail), Mode::Rail) => rail.slide_travel_m(),
+            (Start::Rail(rail), Mode::TipOff) => rail.exit_travel_m() - rail.slide_travel_m(),
+            _ => 0.0,
+        }
+    }
+
+    /// Travel up the rail in the slide, m: the CG's without guides (as it has
+    /// always been), the structure's (so the guides') with them, for which
+    /// `cg_station_m` gives the CG's present station.
+    fn slide_travel_m(&self, t: f64, y: &[f64], cg_station_m: impl FnOnce() -> f64) -> f64 {
+        let travel = self.rail_system().travel(t, y).0;
+        if self.guides.is_some() {
+            travel + cg_station_m() - self.start_cg_station_m
+        } else {
+            travel
         }
     }
 
@@ -232,7 +286,8 @@ impl<'a> Runner<'a> {
 
     fn phase(&self, t: f64) -> Phase {
         match self.mode {
-            Mode::Rail => Phase::Rail,
+            // The aft guide is still on the rail during the tip-off.
+            Mode::Rail | Mode::TipOff => Phase::Rail,
             Mode::Descent => Phase::UnderCanopy,
             Mode::Free => {
                 let burning = self.setup.motor.as_ref().is_some_and(|m| {
@@ -361,13 +416,15 @@ impl<'a> Runner<'a> {
         }
     }
 
-    /// Event functions at the end of a step: (rail travel - length, up speed, height above ground).
+    /// Event functions at the end of a step: (travel - the phase's end travel,
+    /// up speed, height above ground). The travel is `slide_travel_m` in the
+    /// slide, and the aft guide's since the forward one left in the tip-off.
     fn event_values(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         let e = self.evaluation_at(t, y);
-        let travel = if self.mode == Mode::Rail {
-            self.rail_system().travel(t, y).0 - self.setup.start.rail_length_m()
-        } else {
-            0.0
+        let travel = match self.mode {
+            Mode::Rail => self.slide_travel_m(t, y, || e.mass.cg_station_m()) - self.phase_end_travel_m(),
+            Mode::TipOff => self.tip_off_system().guide_travel_m(t, y, &e) - self.phase_end_travel_m(),
+            Mode::Free | Mode::Descent => 0.0,
         };
         (
             travel,
@@ -456,10 +513,11 @@ impl<'a> Runner<'a> {
             self.history.push(r);
             self.next_output_s = setup.output_step_s;
         }
+        self.start_cg_station_m = self.evaluate(t, &y, None).mass.cg_station_m();
         let mut prev_events = self.event_values(t, &y);
         let reason = loop {
             if t >= setup.max_time_s - 1e-12 {
-                break if self.mode == Mode::Rail {
+                break if matches!(self.mode, Mode::Rail | Mode::TipOff) {
                     EndReason::StayedOnRail
                 } else {
                     EndReason::MaxTime
@@ -470,6 +528,7 @@ impl<'a> Runner<'a> {
             let step = match self.mode {
                 Mode::Free => integ.step(&mut self.six(), &mut t, &mut y, t_stop),
                 Mode::Rail => integ.step(&mut self.rail_system(), &mut t, &mut y, t_stop),
+                Mode::TipOff => integ.step(&mut self.tip_off_system(), &mut t, &mut y, t_stop),
                 Mode::Descent => integ.step(&mut self.descent_system(), &mut t, &mut y, t_stop),
             };
             if let Err(e) = step {
@@ -517,16 +576,23 @@ impl<'a> Runner<'a> {
             };
             match self.mode {
                 Mode::Rail => {
-                    let length = setup.start.rail_length_m();
+                    let length = self.phase_end_travel_m();
                     if travel0 < 0.0 && travel1 >= 0.0 {
-                        let rail = self.rail_system();
                         let h = integ.locate_event(
-                            |tt, yy| rail.travel(tt, yy).0 - length,
+                            |tt, yy| {
+                                let cg = || self.six().evaluate(tt, yy, None).mass.cg_station_m();
+                                self.slide_travel_m(tt, yy, cg) - length
+                            },
                             Direction::Rising,
                             EVENT_TOL_S,
                             &mut scratch,
                         );
-                        consider(h.map(|h| h.t), FlightEvent::RailExit);
+                        let event = if self.guides.is_some() {
+                            FlightEvent::ForeGuideExit
+                        } else {
+                            FlightEvent::RailExit
+                        };
+                        consider(h.map(|h| h.t), event);
                     }
                     // A vehicle that moved up the rail and slides back to its foot
                     // (a vehicle resting at the foot wobbles by round-off only).
@@ -535,6 +601,39 @@ impl<'a> Runner<'a> {
                         let rail = self.rail_system();
                         let h = integ.locate_event(
                             |tt, yy| rail.travel(tt, yy).0,
+                            Direction::Falling,
+                            EVENT_TOL_S,
+                            &mut scratch,
+                        );
+                        consider(h.map(|h| h.t), FlightEvent::FellBackOnRail);
+                    }
+                }
+                Mode::TipOff => {
+                    // The aft guide leaves the rail, or slides back until the
+                    // forward one would meet the rail again: the flight ends
+                    // there as a vehicle that fell back on the rail.
+                    let length = self.phase_end_travel_m();
+                    let tip = self.tip_off_system();
+                    let guide_travel = |tt: f64, yy: &[f64]| {
+                        let e = tip.six.evaluate(tt, yy, None);
+                        tip.guide_travel_m(tt, yy, &e)
+                    };
+                    if travel0 < 0.0 && travel1 >= 0.0 {
+                        let h = integ.locate_event(
+                            |tt, yy| guide_travel(tt, yy) - length,
+                            Direction::Rising,
+                            EVENT_TOL_S,
+                            &mut scratch,
+                        );
+                        consider(h.map(|h| h.t), FlightEvent::RailExit);
+                    }
+                    // The guide starts the tip-off at zero travel: the margin puts
+                    // that start on the positive side, so a slide back from the
+                    // very first step is seen too.
+                    let back = |g: f64| g + length + TIP_OFF_FALL_BACK_MARGIN_M;
+                    if falls(back(travel0), back(travel1)) {
+                        let h = integ.locate_event(
+                            |tt, yy| guide_travel(tt, yy) + TIP_OFF_FALL_BACK_MARGIN_M,
                             Direction::Falling,
                             EVENT_TOL_S,
                             &mut scratch,
@@ -685,7 +784,20 @@ impl<'a> Runner<'a> {
     /// Handles a located state event; returns the end reason when the flight ends.
     fn handle_state_event(&mut self, event: FlightEvent, t: f64, y: &[f64]) -> Option<EndReason> {
         match event {
+            FlightEvent::ForeGuideExit => {
+                let (_, speed) = self.rail_system().travel(t, y);
+                self.summary.fore_guide_exit_time_s = Some(t);
+                self.summary.fore_guide_exit_speed_m_s = Some(speed);
+                let guides = self.guides.expect("a forward guide exit needs the rail guides");
+                let start = TipOffStart::at(&self.six(), self.rail_dir_ecef, guides.aft_station_m, t, y);
+                self.tip_off = Some(start);
+                self.mode = Mode::TipOff;
+                self.event(FlightEvent::ForeGuideExit.name(), t, y);
+            }
             FlightEvent::RailExit => {
+                self.record_tip_off_end(t, y);
+                // The CG's speed along the rail (its speed, but for the tip-off's
+                // small motion across the rail).
                 let (_, speed) = self.rail_system().travel(t, y);
                 self.summary.rail_exit_time_s = Some(t);
                 self.summary.rail_exit_speed_m_s = Some(speed);
@@ -725,6 +837,7 @@ impl<'a> Runner<'a> {
                 self.deploy_due(t, y);
             }
             FlightEvent::FellBackOnRail => {
+                self.record_tip_off_end(t, y);
                 self.event(FlightEvent::FellBackOnRail.name(), t, y);
                 return Some(EndReason::FellBackOnRail);
             }
@@ -740,6 +853,19 @@ impl<'a> Runner<'a> {
             }
         }
         None
+    }
+
+    /// At the end of a tip-off (the rail exit, or sliding back), the pitch and
+    /// yaw rate relative to the Earth and the angle the body axis turned
+    /// through since the forward guide left.
+    fn record_tip_off_end(&mut self, t: f64, y: &[f64]) {
+        let (Mode::TipOff, Some(start)) = (self.mode, self.tip_off) else {
+            return;
+        };
+        let (rate_deg_s, turned_deg) = start.measure(&self.setup.env.earth, t, y);
+        self.summary.tip_off_rate_deg_s = Some(rate_deg_s);
+        self.summary.tip_off_attitude_change_deg = Some(turned_deg);
+        self.tracked.tip_off_end_time_s = Some(t);
     }
 
     /// Handles events at a scheduled time; returns true when something changed.
