@@ -20,28 +20,34 @@ fn rocket(shape: NoseShape, fins: bool) -> AeroGeometry {
             length_m: 0.5,
             diameter_m: D,
             roughness_m: None,
+            cd_override: None,
+            name: None,
         },
         body: vec![BodySection {
             length_m: 1.5,
             diameter_m: D,
             aft_diameter_m: None,
             roughness_m: None,
+            cd_override: None,
+            name: None,
         }],
         fins: if fins {
-            vec![FinSetGeometry {
-                count: 4,
-                root_chord_m: 0.2,
-                tip_chord_m: 0.1,
-                span_m: 0.1,
-                sweep_m: 0.08,
-                thickness_m: 0.004,
-                position_m: 1.8,
-                profile: FinProfile::Square,
-                roughness_m: None,
-            }]
+            vec![FinSetGeometry::trapezoidal(
+                4,
+                0.2,
+                0.1,
+                0.1,
+                0.08,
+                0.004,
+                1.8,
+                FinProfile::Square,
+            )]
         } else {
             vec![]
         },
+        tube_fins: vec![],
+        launch_lugs: vec![],
+        rail_buttons: vec![],
         roughness_m: 60e-6,
         nozzle_exit_diameter_m: 0.05,
     }
@@ -58,14 +64,14 @@ fn reference() -> Reference {
 #[test]
 fn nose_alone_matches_barrowman() {
     // Barrowman: CN_alpha = 2 for any nose; CP = 2/3 L for a cone, 0.466 L for an ogive.
-    let cone = mach_points(&rocket(NoseShape::Conical, false), &reference(), &[0.1], 0.0).unwrap()[0];
+    let cone = mach_points(&rocket(NoseShape::Conical, false), &reference(), &[0.1], 0.0).unwrap()[0].clone();
     assert!((cone.cn_alpha_per_rad - 2.0).abs() < 1e-12);
     assert!(
         (cone.cp_station_m - 2.0 / 3.0 * 0.5).abs() < 1e-6,
         "{}",
         cone.cp_station_m
     );
-    let ogive = mach_points(&rocket(NoseShape::TangentOgive, false), &reference(), &[0.1], 0.0).unwrap()[0];
+    let ogive = mach_points(&rocket(NoseShape::TangentOgive, false), &reference(), &[0.1], 0.0).unwrap()[0].clone();
     assert!((ogive.cn_alpha_per_rad - 2.0).abs() < 1e-12);
     // 0.466 L is Barrowman's rounded value for the ogive family; the exact (lA - V)/A of this
     // fineness-5 ogive lies within 1 % of it.
@@ -85,7 +91,7 @@ fn fins_match_the_barrowman_closed_form() {
     let lm = (s * s + (xt + ct / 2.0 - cr / 2.0).powi(2)).sqrt();
     let cna_f = 4.0 * n * (s / D).powi(2) / (1.0 + (1.0 + (2.0 * lm / (cr + ct)).powi(2)).sqrt()) * (1.0 + r / (s + r));
     let xf = xr + xt * (cr + 2.0 * ct) / (3.0 * (cr + ct)) + (cr + ct - cr * ct / (cr + ct)) / 6.0;
-    let p = mach_points(&rocket(NoseShape::Conical, true), &reference(), &[0.0], 0.0).unwrap()[0];
+    let p = mach_points(&rocket(NoseShape::Conical, true), &reference(), &[0.0], 0.0).unwrap()[0].clone();
     assert!(
         (p.cn_alpha_fins_per_rad - cna_f).abs() < 1e-9 * cna_f,
         "{} vs {}",
@@ -119,7 +125,7 @@ fn normal_force_stays_physical_to_high_alpha() {
     let g = rocket(NoseShape::TangentOgive, true);
     let r = reference();
     // Small angles: the linear slope (the crossflow terms are second order in alpha).
-    let p = mach_points(&g, &r, &[0.3], 0.0).unwrap()[0];
+    let p = mach_points(&g, &r, &[0.3], 0.0).unwrap()[0].clone();
     let a = 0.01f64.to_radians();
     let (cn1, _) = normal_force(&g, &r, 0.3, a);
     assert!((cn1 / a / p.cn_alpha_per_rad - 1.0).abs() < 1e-3);
@@ -211,8 +217,8 @@ fn geometry_from_a_component_list() {
     let want = rocket(NoseShape::TangentOgive, true);
     assert_eq!(g.fins[0].position_m, want.fins[0].position_m);
     let (a, b) = (
-        mach_points(&g, &reference(), &[0.3], 0.0).unwrap()[0],
-        mach_points(&want, &reference(), &[0.3], 0.0).unwrap()[0],
+        mach_points(&g, &reference(), &[0.3], 0.0).unwrap()[0].clone(),
+        mach_points(&want, &reference(), &[0.3], 0.0).unwrap()[0].clone(),
     );
     assert!((a.cp_station_m - b.cp_station_m).abs() < 1e-12 && (a.cn_alpha_per_rad - b.cn_alpha_per_rad).abs() < 1e-12);
 }
@@ -238,8 +244,8 @@ fn each_surface_takes_the_friction_of_its_own_finish() {
     assert!((f_same - f0).abs() < 1e-15, "{f_same} vs {f0}");
     // The fins' wetted area with its thickness correction, 2 n S (1 + 2 t / MAC).
     let f = &base.fins[0];
-    let (cr, ct) = (f.root_chord_m, f.tip_chord_m);
-    let area = f.span_m * (cr + ct) / 2.0;
+    let (cr, ct, span) = (f.root_chord_m.unwrap(), f.tip_chord_m.unwrap(), f.span_m.unwrap());
+    let area = span * (cr + ct) / 2.0;
     let mac = 2.0 / 3.0 * (cr + ct - cr * ct / (cr + ct));
     let fin_wet = (1.0 + 2.0 * f.thickness_m / mac) * 2.0 * f.count as f64 * area;
     // Sea-level air at Mach 0.3, Reynolds number on the body length (2.0 m).

@@ -3,13 +3,21 @@
 //! a table from the vehicle's geometry.
 
 pub mod estimate;
+pub mod fins;
 pub mod geometry;
 pub mod grid;
 pub mod import;
+pub mod laws;
 pub mod model;
+pub mod protuberances;
 pub mod table;
 
-pub use estimate::{estimate_table, mach_points, DragBreakdown, Estimate, EstimateGrid, MachPoint, Reference};
-pub use geometry::{AeroGeometry, BodySection, ComponentSurface, FinProfile, FinSetGeometry, NoseGeometry, NoseShape};
+pub use estimate::{
+    estimate_table, mach_points, ComponentShare, DragBreakdown, Estimate, EstimateGrid, MachPoint, Reference,
+};
+pub use geometry::{
+    AeroGeometry, BodySection, ComponentSurface, FinProfile, FinSetGeometry, LaunchLugGeometry, NoseGeometry,
+    NoseShape, PlanformKind, RailButtonGeometry, TubeFinSetGeometry,
+};
 pub use model::{CoefficientScale, DragOverride, TableAero};
 pub use table::{AeroTable, Coef, ForceSet, MachTable};

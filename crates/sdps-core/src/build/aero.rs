@@ -221,9 +221,9 @@ fn estimate_assumptions(case: &Case) -> Vec<String> {
     if case.aerodynamics.geometry.is_some() {
         return Vec::new();
     }
+    // Rail buttons take no finish (no skin friction, as in OpenRocket).
     let outer = |c: &&crate::case::vehicle::ComponentConfig| {
-        use crate::case::vehicle::ComponentShape as S;
-        c.shape.is_nose() || matches!(c.shape, S::Tube | S::Transition | S::TrapezoidalFins)
+        c.shape.is_outer() && c.shape != crate::case::vehicle::ComponentShape::RailButton
     };
     let unfinished: Vec<&str> = case
         .vehicle
@@ -261,6 +261,8 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
                 ComponentSurface {
                     roughness_m: c.and_then(|c| c.surface_roughness_m()),
                     fin_profile: c.and_then(|c| c.cross_section),
+                    cant_deg: c.and_then(|c| c.cant_deg),
+                    cd_override: c.and_then(|c| c.cd_override),
                 }
             };
             from_components = crate::aero::AeroGeometry::from_vehicle(

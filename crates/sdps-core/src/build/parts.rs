@@ -8,15 +8,16 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 
+use crate::aero::FinProfile;
 use crate::case::vehicle::{ComponentConfig, ComponentShape, PlateNormal};
 use crate::case::{bounds, Case, MotorKind};
 use crate::env::{LaunchDayOffsets, StandardAtmosphere};
 use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::n2o;
 use crate::vehicle::{
-    Axis, Component, Cylinder, Fill, FinSet, FlatPlate, Frustum, FuelGrain, HemisphericalShell, InertiaComponents,
-    MassModel, MassProperties, Materials, NoseCone, NoseProfile, OxidizerTank, PointMass, Shape, TrapezoidalFin,
-    Vehicle, COMPONENTS_KEY,
+    Axis, Component, Cylinder, Fill, FinPlanform, FlatPlate, Frustum, FuelGrain, HemisphericalShell, InertiaComponents,
+    LaunchLug, MassModel, MassProperties, Materials, NoseCone, NoseProfile, OxidizerTank, PlanarFinSet, PointMass,
+    RailButton, RailGuide, Shape, TubeFinSet, Vehicle, COMPONENTS_KEY,
 };
 
 /// A component converted for the mass model.
@@ -98,6 +99,38 @@ impl VehicleParts {
         self.grain().is_some() || self.tank().is_some()
     }
 
+    /// The launch lugs and rail buttons, fore to aft: the stations the rail
+    /// phase reads (a lug holds the rod over its length; a button holds the
+    /// rail's slot at its waist, `inner_diameter_m` wide about its axis).
+    pub fn rail_guides(&self) -> Vec<RailGuide> {
+        let mut guides: Vec<RailGuide> = self
+            .parts
+            .iter()
+            .filter_map(|p| match &p.kind {
+                PartKind::Fixed(c) => match &c.shape {
+                    Shape::LaunchLug(l) => Some(RailGuide {
+                        name: p.name.clone(),
+                        fore_station_m: c.position_m,
+                        aft_station_m: c.position_m + l.length_m,
+                        direction_rad: c.roll_rad + l.direction_rad,
+                        standoff_m: 2.0 * l.outer_radius_m,
+                    }),
+                    Shape::RailButton(b) => Some(RailGuide {
+                        name: p.name.clone(),
+                        fore_station_m: c.position_m - 0.5 * b.inner_diameter_m,
+                        aft_station_m: c.position_m + 0.5 * b.inner_diameter_m,
+                        direction_rad: c.roll_rad + b.direction_rad,
+                        standoff_m: b.height_m,
+                    }),
+                    _ => None,
+                },
+                _ => None,
+            })
+            .collect();
+        guides.sort_by(|a, b| a.fore_station_m.total_cmp(&b.fore_station_m));
+        guides
+    }
+
     /// The furthest aft station any component reaches, m.
     pub fn aft_station_m(&self) -> f64 {
         self.parts.iter().map(part_aft_station_m).fold(0.0, f64::max)
@@ -116,6 +149,10 @@ fn part_aft_station_m(p: &Part) -> f64 {
                 Shape::NoseCone(s) => s.length_m,
                 Shape::Fin(f) => f.root_chord_m.max(f.sweep_m + f.tip_chord_m),
                 Shape::FinSet(s) => s.fin.root_chord_m.max(s.fin.sweep_m + s.fin.tip_chord_m),
+                Shape::PlanarFins(s) => s.planform.integrals().x_max_m,
+                Shape::TubeFins(s) => s.length_m,
+                Shape::LaunchLug(s) => s.length_m,
+                Shape::RailButton(s) => 0.5 * s.outer_diameter_m,
                 Shape::PointMass(_) => 0.0,
                 Shape::Canopy(s) => 0.5 * s.diameter_m,
             };
@@ -192,6 +229,59 @@ impl Reader<'_> {
             ));
         }
         Ok(d)
+    }
+
+    /// A fin count of at least 1.
+    fn count(&self) -> SdpsResult<u32> {
+        let count = self.c.count.ok_or_else(|| self.missing("count"))?;
+        if count == 0 {
+            return Err(SdpsError::invalid(self.key("count"), count, "at least 1 fin"));
+        }
+        Ok(count)
+    }
+
+    /// The body diameter under a fin set, lug or button (default: the reference diameter).
+    fn body_diameter(&self, case: &Case) -> SdpsResult<f64> {
+        self.non_negative(
+            "body_diameter_m",
+            self.c.body_diameter_m.unwrap_or_else(|| reference_diameter_m(case)),
+        )
+    }
+
+    /// `radial_direction_deg` plus nothing (roll_deg rolls the placed component), rad.
+    fn radial_direction_rad(&self) -> SdpsResult<f64> {
+        let d = self.c.radial_direction_deg.unwrap_or(0.0);
+        Ok(crate::error::require_finite(&self.key("radial_direction_deg"), d)?.to_radians())
+    }
+
+    /// The inner diameter of a tube of outer diameter `d`: from wall_m or
+    /// inner_diameter_m (exactly one); `what` and `hint` complete the message.
+    fn tube_inner_diameter(&self, d: f64, what: &str, hint: &str) -> SdpsResult<f64> {
+        let c = self.c;
+        match (c.wall_m, c.inner_diameter_m) {
+            (Some(t), None) => Ok(d - 2.0 * self.wall(t, d, "outer_diameter_m")?),
+            (None, Some(di)) => self.inner_diameter("inner_diameter_m", di, d, "outer_diameter_m", false),
+            (None, None) => Err(SdpsError::Config(
+                format!(
+                    "{}.{}: missing: {what} needs wall_m or inner_diameter_m {hint}",
+                    COMPONENTS_KEY, c.name
+                )
+                .trim_end()
+                .to_string(),
+            )),
+            (Some(_), Some(_)) => Err(SdpsError::Config(format!(
+                "{}.{}: give wall_m or inner_diameter_m, not both",
+                COMPONENTS_KEY, c.name
+            ))),
+        }
+    }
+
+    /// The fill of one of `count` identical parts: a given mass is split evenly.
+    fn fill_per(&self, count: u32) -> SdpsResult<Fill> {
+        Ok(match self.fill()? {
+            Fill::Mass { mass_kg } => Fill::mass(mass_kg / count as f64),
+            f => f,
+        })
     }
 
     /// Exactly one of material, density_kg_m3, mass_kg.
@@ -317,22 +407,7 @@ fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
         ComponentShape::Tube => {
             let length = r.positive("length_m", c.length_m)?;
             let d = r.positive("outer_diameter_m", c.outer_diameter_m)?;
-            let inner = match (c.wall_m, c.inner_diameter_m) {
-                (Some(t), None) => d - 2.0 * r.wall(t, d, "outer_diameter_m")?,
-                (None, Some(di)) => r.inner_diameter("inner_diameter_m", di, d, "outer_diameter_m", false)?,
-                (None, None) => {
-                    return Err(SdpsError::Config(format!(
-                    "{}.{}: missing: a tube needs wall_m or inner_diameter_m (a solid disc is shape = \"bulkhead\")",
-                    COMPONENTS_KEY, c.name
-                )))
-                }
-                (Some(_), Some(_)) => {
-                    return Err(SdpsError::Config(format!(
-                        "{}.{}: give wall_m or inner_diameter_m, not both",
-                        COMPONENTS_KEY, c.name
-                    )))
-                }
-            };
+            let inner = r.tube_inner_diameter(d, "a tube", "(a solid disc is shape = \"bulkhead\")")?;
             place(Cylinder::tube(length, 0.5 * d, 0.5 * inner, r.fill()?).into())
         }
         ComponentShape::Bulkhead => {
@@ -362,27 +437,100 @@ fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
             };
             place(f.into())
         }
-        ComponentShape::TrapezoidalFins => {
-            let count = c.count.ok_or_else(|| r.missing("count"))?;
-            if count == 0 {
-                return Err(SdpsError::invalid(r.key("count"), count, "at least 1 fin"));
-            }
-            let root = r.positive("root_chord_m", c.root_chord_m)?;
-            let tip = r.non_negative("tip_chord_m", r.need("tip_chord_m", c.tip_chord_m)?)?;
-            let span = r.positive("span_m", c.span_m)?;
-            let sweep = crate::error::require_finite(&r.key("sweep_m"), r.need("sweep_m", c.sweep_m)?)?;
-            let thickness = r.positive("thickness_m", c.thickness_m)?;
-            let body = r.non_negative(
-                "body_diameter_m",
-                c.body_diameter_m.unwrap_or_else(|| reference_diameter_m(case)),
-            )?;
-            // The set's mass is split evenly: FinSet takes one fin's mass.
-            let fill = match r.fill()? {
-                Fill::Mass { mass_kg } => Fill::mass(mass_kg / count as f64),
-                f => f,
+        s if s.is_planar_fins() => {
+            let count = r.count()?;
+            let planform = match s {
+                ComponentShape::TrapezoidalFins => FinPlanform::Trapezoidal {
+                    root_chord_m: r.positive("root_chord_m", c.root_chord_m)?,
+                    tip_chord_m: r.non_negative("tip_chord_m", r.need("tip_chord_m", c.tip_chord_m)?)?,
+                    span_m: r.positive("span_m", c.span_m)?,
+                    sweep_m: crate::error::require_finite(&r.key("sweep_m"), r.need("sweep_m", c.sweep_m)?)?,
+                },
+                ComponentShape::EllipticalFins => FinPlanform::Elliptical {
+                    root_chord_m: r.positive("root_chord_m", c.root_chord_m)?,
+                    span_m: r.positive("span_m", c.span_m)?,
+                },
+                _ => {
+                    let points = c.points_m.clone().ok_or_else(|| r.missing("points_m"))?;
+                    for (i, p) in points.iter().enumerate() {
+                        for v in p {
+                            bounds::within(&r.key(&format!("points_m[{i}]")), *v, bounds::MAX_DIMENSION_M, "m")?;
+                        }
+                    }
+                    FinPlanform::FreeForm { points_m: points }
+                }
             };
-            let fin = TrapezoidalFin::new(root, tip, span, sweep, thickness, 0.5 * body, fill);
-            place(FinSet::new(fin, count, 0.0).into())
+            planform.validate(&format!("{COMPONENTS_KEY}.{}", c.name))?;
+            let thickness = r.positive("thickness_m", c.thickness_m)?;
+            let body = r.body_diameter(case)?;
+            let fillet = r.non_negative("fillet_radius_m", c.fillet_radius_m.unwrap_or(0.0))?;
+            let relative_volume = match c.cross_section.unwrap_or_default() {
+                FinProfile::Square => 1.0,
+                FinProfile::Rounded => 0.99,
+                FinProfile::Airfoil => 0.85,
+            };
+            place(
+                PlanarFinSet {
+                    planform,
+                    count,
+                    thickness_m: thickness,
+                    body_radius_m: 0.5 * body,
+                    roll_offset_rad: 0.0,
+                    fillet_radius_m: fillet,
+                    relative_volume,
+                    fill: r.fill_per(count)?,
+                }
+                .into(),
+            )
+        }
+        ComponentShape::TubeFins => {
+            let count = r.count()?;
+            let length = r.positive("length_m", c.length_m)?;
+            let d = r.positive("outer_diameter_m", c.outer_diameter_m)?;
+            let inner = r.tube_inner_diameter(d, "a tube fin", "")?;
+            let body = r.body_diameter(case)?;
+            place(
+                TubeFinSet {
+                    length_m: length,
+                    outer_radius_m: 0.5 * d,
+                    inner_radius_m: 0.5 * inner,
+                    body_radius_m: 0.5 * body,
+                    count,
+                    roll_offset_rad: 0.0,
+                    fill: r.fill_per(count)?,
+                }
+                .into(),
+            )
+        }
+        ComponentShape::LaunchLug => {
+            let length = r.positive("length_m", c.length_m)?;
+            let d = r.positive("outer_diameter_m", c.outer_diameter_m)?;
+            let inner = r.tube_inner_diameter(d, "a launch lug", "")?;
+            place(
+                LaunchLug {
+                    length_m: length,
+                    outer_radius_m: 0.5 * d,
+                    inner_radius_m: 0.5 * inner,
+                    body_radius_m: 0.5 * r.body_diameter(case)?,
+                    direction_rad: r.radial_direction_rad()?,
+                    fill: r.fill()?,
+                }
+                .into(),
+            )
+        }
+        ComponentShape::RailButton => {
+            let button = RailButton {
+                outer_diameter_m: r.positive("outer_diameter_m", c.outer_diameter_m)?,
+                inner_diameter_m: r.positive("inner_diameter_m", c.inner_diameter_m)?,
+                height_m: r.positive("height_m", c.height_m)?,
+                base_height_m: r.non_negative("base_height_m", c.base_height_m.unwrap_or(0.0))?,
+                flange_height_m: r.non_negative("flange_height_m", r.need("flange_height_m", c.flange_height_m)?)?,
+                body_radius_m: 0.5 * r.body_diameter(case)?,
+                direction_rad: r.radial_direction_rad()?,
+                fill: r.fill()?,
+            };
+            button.validate(&format!("{COMPONENTS_KEY}.{}", c.name))?;
+            place(button.into())
         }
         ComponentShape::Plate => {
             let t = r.positive("thickness_m", c.thickness_m)?;
@@ -548,6 +696,12 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                 "{}: give finish or roughness_m, not both",
                 component_key(&c.name, "roughness_m")
             )));
+        }
+        if let Some(d) = c.cant_deg {
+            crate::error::require_in_range(&component_key(&c.name, "cant_deg"), d, -15.0, 15.0, "deg")?;
+        }
+        if let Some(cd) = c.cd_override {
+            crate::error::require_in_range(&component_key(&c.name, "cd_override"), cd, 0.0, 100.0, "")?;
         }
         if let Some(k) = c.roughness_m {
             if !(k.is_finite() && (0.0..=0.01).contains(&k)) {

@@ -48,6 +48,22 @@ pub enum ComponentShape {
     Transition,
     /// `count` trapezoidal fins evenly spaced in roll, the first at `roll_deg`.
     TrapezoidalFins,
+    /// `count` elliptical fins (a half ellipse on the root chord: root_chord_m, span_m).
+    EllipticalFins,
+    /// `count` free-form fins: the outline `points_m` ([x, y] pairs, x aft of
+    /// the root leading edge, y outward from the body), from [0, 0] to the root
+    /// trailing edge [c_r, 0] (OpenRocket's free-form fin set).
+    FreeformFins,
+    /// `count` tube fins along the body (length_m, outer_diameter_m, and wall_m
+    /// or inner_diameter_m), touching it (OpenRocket's tube fin set).
+    TubeFins,
+    /// A launch lug: a tube on the body surface in `radial_direction_deg`
+    /// (length_m, outer_diameter_m, and inner_diameter_m or wall_m).
+    LaunchLug,
+    /// One rail button (OpenRocket's dimensions: outer_diameter_m,
+    /// inner_diameter_m, height_m, base_height_m, flange_height_m) on the body
+    /// surface in `radial_direction_deg`; `position_m` is the station of its axis.
+    RailButton,
     /// A rectangular plate centred on the axis (thickness_m along `normal`, width_m, height_m).
     Plate,
     /// A point mass at the station (mass_kg, optional inertia about itself).
@@ -74,6 +90,11 @@ impl ComponentShape {
             ComponentShape::Bulkhead => "bulkhead",
             ComponentShape::Transition => "transition",
             ComponentShape::TrapezoidalFins => "trapezoidal_fins",
+            ComponentShape::EllipticalFins => "elliptical_fins",
+            ComponentShape::FreeformFins => "freeform_fins",
+            ComponentShape::TubeFins => "tube_fins",
+            ComponentShape::LaunchLug => "launch_lug",
+            ComponentShape::RailButton => "rail_button",
             ComponentShape::Plate => "plate",
             ComponentShape::PointMass => "point_mass",
             ComponentShape::Parachute => "parachute",
@@ -96,6 +117,28 @@ impl ComponentShape {
         )
     }
 
+    /// True for the planar fin sets (trapezoidal, elliptical, free-form).
+    pub fn is_planar_fins(self) -> bool {
+        matches!(
+            self,
+            ComponentShape::TrapezoidalFins | ComponentShape::EllipticalFins | ComponentShape::FreeformFins
+        )
+    }
+
+    /// True for the components the airflow sees (they take `cd_override`).
+    pub fn is_outer(self) -> bool {
+        self.is_nose()
+            || self.is_planar_fins()
+            || matches!(
+                self,
+                ComponentShape::Tube
+                    | ComponentShape::Transition
+                    | ComponentShape::TubeFins
+                    | ComponentShape::LaunchLug
+                    | ComponentShape::RailButton
+            )
+    }
+
     /// The optional keys this shape reads (placement keys are always allowed).
     pub(crate) fn keys(self) -> &'static [&'static str] {
         const FILL: [&str; 3] = ["material", "density_kg_m3", "mass_kg"];
@@ -113,17 +156,26 @@ impl ComponentShape {
                     "wall_m",
                     "shape_parameter",
                     "finish",
-                    "roughness_m"
+                    "roughness_m",
+                    "cd_override"
                 )
             }
-            s if s.is_nose() => with_fill!("length_m", "outer_diameter_m", "wall_m", "finish", "roughness_m"),
+            s if s.is_nose() => with_fill!(
+                "length_m",
+                "outer_diameter_m",
+                "wall_m",
+                "finish",
+                "roughness_m",
+                "cd_override"
+            ),
             ComponentShape::Tube => with_fill!(
                 "length_m",
                 "outer_diameter_m",
                 "wall_m",
                 "inner_diameter_m",
                 "finish",
-                "roughness_m"
+                "roughness_m",
+                "cd_override"
             ),
             ComponentShape::Bulkhead => with_fill!("length_m", "outer_diameter_m"),
             ComponentShape::Transition => with_fill!(
@@ -132,7 +184,8 @@ impl ComponentShape {
                 "aft_diameter_m",
                 "wall_m",
                 "finish",
-                "roughness_m"
+                "roughness_m",
+                "cd_override"
             ),
             ComponentShape::TrapezoidalFins => with_fill!(
                 "count",
@@ -143,8 +196,69 @@ impl ComponentShape {
                 "thickness_m",
                 "body_diameter_m",
                 "cross_section",
+                "cant_deg",
+                "fillet_radius_m",
                 "finish",
-                "roughness_m"
+                "roughness_m",
+                "cd_override"
+            ),
+            ComponentShape::EllipticalFins => with_fill!(
+                "count",
+                "root_chord_m",
+                "span_m",
+                "thickness_m",
+                "body_diameter_m",
+                "cross_section",
+                "cant_deg",
+                "fillet_radius_m",
+                "finish",
+                "roughness_m",
+                "cd_override"
+            ),
+            ComponentShape::FreeformFins => with_fill!(
+                "count",
+                "points_m",
+                "thickness_m",
+                "body_diameter_m",
+                "cross_section",
+                "cant_deg",
+                "fillet_radius_m",
+                "finish",
+                "roughness_m",
+                "cd_override"
+            ),
+            ComponentShape::TubeFins => with_fill!(
+                "count",
+                "length_m",
+                "outer_diameter_m",
+                "wall_m",
+                "inner_diameter_m",
+                "body_diameter_m",
+                "cant_deg",
+                "finish",
+                "roughness_m",
+                "cd_override"
+            ),
+            ComponentShape::LaunchLug => with_fill!(
+                "length_m",
+                "outer_diameter_m",
+                "wall_m",
+                "inner_diameter_m",
+                "body_diameter_m",
+                "radial_direction_deg",
+                "finish",
+                "roughness_m",
+                "cd_override"
+            ),
+            ComponentShape::RailButton => with_fill!(
+                "outer_diameter_m",
+                "inner_diameter_m",
+                "height_m",
+                "base_height_m",
+                "flange_height_m",
+                "body_diameter_m",
+                "radial_direction_deg",
+                "cd_override"
             ),
             ComponentShape::Plate => with_fill!("thickness_m", "width_m", "height_m", "normal"),
             ComponentShape::PointMass => &["mass_kg", "inertia_kg_m2", "products_of_inertia_kg_m2"],
@@ -233,11 +347,13 @@ pub struct ComponentConfig {
     pub sweep_m: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thickness_m: Option<f64>,
-    /// Diameter of the body at the fin root (default: vehicle.reference_diameter_m).
+    /// Diameter of the body under fins, a launch lug or a rail button
+    /// (default: vehicle.reference_diameter_m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub body_diameter_m: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub width_m: Option<f64>,
+    /// Plate: its height; rail button: its total height above the body, m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub height_m: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -270,8 +386,45 @@ pub struct ComponentConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roughness_m: Option<f64>,
     /// Fins: the shape of the leading and trailing edges (default: square).
+    /// It also sets the fins' volume, as OpenRocket does: square 1.00,
+    /// rounded 0.99, airfoil 0.85 of the slab of thickness_m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cross_section: Option<crate::aero::FinProfile>,
+    /// Free-form fins: the outline as [x, y] points, m (x aft of the root
+    /// leading edge, y outward from the body surface), from [0, 0] along the
+    /// leading edge and the tip to the root trailing edge [c_r, 0]; the root
+    /// closes it. Every point between the first and the last has y > 0, and
+    /// the outline may not cross itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points_m: Option<Vec<[f64; 2]>>,
+    /// Fins: cant angle of each fin, deg (-15 to 15). A positive cant gives a
+    /// positive roll moment about the vehicle's +x axis (nose forward): the
+    /// vehicle rolls clockwise seen from behind.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cant_deg: Option<f64>,
+    /// Planar fins: radius of the concave root fillet on each side of each
+    /// fin, m (its mass as OpenRocket computes it, of the fins' material; no
+    /// wetted area, as in OpenRocket).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fillet_radius_m: Option<f64>,
+    /// Outer components: the component's drag coefficient on the vehicle's
+    /// reference area, at every Mach number, instead of its estimated
+    /// friction, pressure and base drag (OpenRocket's "override drag
+    /// coefficient", which is per instance: a fin set's cd_override is
+    /// OpenRocket's value times the fin count). Each component overrides
+    /// only itself. Its normal force is still estimated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Launch lugs and rail buttons: the radial direction from +y toward +z,
+    /// deg (added to roll_deg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_direction_deg: Option<f64>,
+    /// Rail buttons: height of the standoff between the body and the waist, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_height_m: Option<f64>,
+    /// Rail buttons: height of the outer flange, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange_height_m: Option<f64>,
 }
 
 /// Surface finishes and their roughness heights (the values of OpenRocket's
@@ -350,6 +503,13 @@ impl ComponentConfig {
             f("finish", self.finish.is_some()),
             f("roughness_m", self.roughness_m.is_some()),
             f("cross_section", self.cross_section.is_some()),
+            f("points_m", self.points_m.is_some()),
+            f("cant_deg", self.cant_deg.is_some()),
+            f("fillet_radius_m", self.fillet_radius_m.is_some()),
+            f("cd_override", self.cd_override.is_some()),
+            f("radial_direction_deg", self.radial_direction_deg.is_some()),
+            f("base_height_m", self.base_height_m.is_some()),
+            f("flange_height_m", self.flange_height_m.is_some()),
         ]
         .into_iter()
         .flatten()

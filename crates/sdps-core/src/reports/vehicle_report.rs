@@ -196,6 +196,45 @@ fn fixed_outline(c: &Component) -> Outline {
             "fins",
             fin_polygons(&s.fin, s.count, c.roll_rad + s.roll_offset_rad, x0, dy),
         ),
+        Shape::PlanarFins(s) => (
+            "fins",
+            outline_polygons(
+                &s.planform.outline_m(),
+                s.body_radius_m,
+                s.count,
+                c.roll_rad + s.roll_offset_rad,
+                x0,
+                dy,
+            ),
+        ),
+        Shape::TubeFins(t) => (
+            "fins",
+            (0..t.count)
+                .map(|k| {
+                    let c = (c.roll_rad + t.roll_offset_rad + 2.0 * PI * k as f64 / t.count as f64).cos();
+                    let y = dy + t.axis_radius_m() * c;
+                    rectangle(x0, x0 + t.length_m, y - t.outer_radius_m, y + t.outer_radius_m)
+                })
+                .collect(),
+        ),
+        Shape::LaunchLug(l) => {
+            let y = dy + l.axis_radius_m() * (c.roll_rad + l.direction_rad).cos();
+            (
+                "body",
+                vec![rectangle(
+                    x0,
+                    x0 + l.length_m,
+                    y - l.outer_radius_m,
+                    y + l.outer_radius_m,
+                )],
+            )
+        }
+        Shape::RailButton(b) => {
+            let c = (c.roll_rad + b.direction_rad).cos();
+            let (y0, y1) = (dy + b.body_radius_m * c, dy + (b.body_radius_m + b.height_m) * c);
+            let r = b.outer_diameter_m / 2.0;
+            ("body", vec![rectangle(x0 - r, x0 + r, y0.min(y1), y0.max(y1))])
+        }
         Shape::PointMass(_) => ("point", vec![vec![[x0, dy]]]),
         Shape::Canopy(h) => (
             "parachute",
@@ -230,6 +269,17 @@ fn fin_polygons(f: &crate::vehicle::TrapezoidalFin, count: u32, roll: f64, x0: f
                 [x0 + f.sweep_m + f.tip_chord_m, dy + tip * c],
                 [x0 + f.root_chord_m, dy + rb * c],
             ])
+        })
+        .collect()
+}
+
+/// Each fin's outline (x aft of the root leading edge, h from the root)
+/// projected on the x–y plane: y = (r_b + h) cos φ.
+fn outline_polygons(points: &[[f64; 2]], rb: f64, count: u32, roll: f64, x0: f64, dy: f64) -> Vec<Vec<[f64; 2]>> {
+    (0..count)
+        .filter_map(|k| {
+            let c = (roll + 2.0 * PI * k as f64 / count as f64).cos();
+            (c.abs() >= 1e-6).then(|| points.iter().map(|p| [x0 + p[0], dy + (rb + p[1]) * c]).collect())
         })
         .collect()
 }

@@ -7,12 +7,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{SdpsError, SdpsResult};
 
+use super::fins::{PlanarFinSet, TubeFinSet};
+use super::guides::{LaunchLug, RailButton};
 use super::mass::{field, finite, MassModel, MassProperties};
 use super::primitives::{Cylinder, FinSet, FlatPlate, Frustum, HemisphericalShell, PointMass, TrapezoidalFin};
 use super::revolution::NoseCone;
 
 /// Any primitive.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "shape", rename_all = "snake_case")]
 pub enum Shape {
     FlatPlate(FlatPlate),
@@ -21,6 +23,11 @@ pub enum Shape {
     NoseCone(NoseCone),
     Fin(TrapezoidalFin),
     FinSet(FinSet),
+    /// Planar fins of any planform, with root fillets.
+    PlanarFins(PlanarFinSet),
+    TubeFins(TubeFinSet),
+    LaunchLug(LaunchLug),
+    RailButton(RailButton),
     PointMass(PointMass),
     Canopy(HemisphericalShell),
 }
@@ -34,6 +41,10 @@ impl MassModel for Shape {
             Shape::NoseCone(s) => s.mass_properties(path),
             Shape::Fin(s) => s.mass_properties(path),
             Shape::FinSet(s) => s.mass_properties(path),
+            Shape::PlanarFins(s) => s.mass_properties(path),
+            Shape::TubeFins(s) => s.mass_properties(path),
+            Shape::LaunchLug(s) => s.mass_properties(path),
+            Shape::RailButton(s) => s.mass_properties(path),
             Shape::PointMass(s) => s.mass_properties(path),
             Shape::Canopy(s) => s.mass_properties(path),
         }
@@ -51,7 +62,8 @@ macro_rules! into_shape {
 }
 
 into_shape!(FlatPlate => FlatPlate, Cylinder => Cylinder, Frustum => Frustum, NoseCone => NoseCone,
-    TrapezoidalFin => Fin, FinSet => FinSet, PointMass => PointMass, HemisphericalShell => Canopy);
+    TrapezoidalFin => Fin, FinSet => FinSet, PointMass => PointMass, HemisphericalShell => Canopy,
+    PlanarFinSet => PlanarFins, TubeFinSet => TubeFins, LaunchLug => LaunchLug, RailButton => RailButton);
 
 /// A named primitive placed in the vehicle: its component-frame origin goes to
 /// the station `position_m` aft of the nose tip (x = −position_m), shifted

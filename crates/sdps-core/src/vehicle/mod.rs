@@ -41,20 +41,26 @@
 //! ```
 
 pub mod assembly;
+pub mod fins;
+pub mod guides;
 pub mod mass;
 pub mod mass_model;
 pub mod materials;
+pub mod planform;
 pub mod primitives;
 pub mod propellant;
 pub mod revolution;
 
 pub use assembly::{BudgetLine, Component, MassBudget, Shape, Vehicle, COMPONENTS_KEY};
+pub use fins::{FilletSection, PlanarFinSet, TubeFinSet};
+pub use guides::{LaunchLug, RailButton, RailGuide};
 pub use mass::{
     parallel_axis_kg_m2, parallel_axis_rate_kg_m2_s, roll_matrix, Fill, InertiaComponents, MassModel, MassProperties,
     MassState, VolumeProperties,
 };
 pub use mass_model::{PropellantPart, VehicleMass};
 pub use materials::{Materials, DEFAULT_MATERIALS};
+pub use planform::{FinPlanform, PlanformIntegrals};
 pub use primitives::{
     packed_parachute, Axis, Cylinder, FinSet, FlatPlate, Frustum, HemisphericalShell, PointMass, TrapezoidalFin,
 };

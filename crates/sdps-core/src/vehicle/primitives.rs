@@ -23,7 +23,25 @@ use super::mass::{
     field, finite, non_negative, parallel_axis_kg_m2, positive, Fill, InertiaComponents, MassModel, MassProperties,
     VolumeProperties,
 };
+use super::planform::{trapezoid_moments, TrapezoidMoments};
 use super::revolution::AxialIntegrals;
+
+/// Volume, first moment and second-moment tensor about the component origin
+/// of a plate of thickness t on a planform (moments in the fin's plane: s aft
+/// of the root leading edge, h outward from the root) whose root lies at
+/// radius r_b along +y. With X = −s, Y = r_b + h, Z in [−t/2, t/2]:
+/// ∫X² = t∫s², ∫Y² = t∫(r_b + h)², ∫Z² = A t³/12, ∫XY = −t∫s(r_b + h);
+/// ∫XZ = ∫YZ = 0.
+pub(crate) fn plate_origin_moments(p: &TrapezoidMoments, t: f64, rb: f64) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let v = t * p.area;
+    let first = Vector3::new(-t * p.x, t * (rb * p.area + p.y), 0.0);
+    let xx = t * p.xx;
+    let yy = t * (rb * rb * p.area + 2.0 * rb * p.y + p.yy);
+    let zz = p.area * t.powi(3) / 12.0;
+    let xy = -t * (rb * p.x + p.xy);
+    let about_origin = Matrix3::new(yy + zz, -xy, 0.0, -xy, xx + zz, 0.0, 0.0, 0.0, xx + yy);
+    (v, first, about_origin)
+}
 
 /// A body axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -250,17 +268,6 @@ pub struct TrapezoidalFin {
     pub fill: Fill,
 }
 
-/// Planform moments of the trapezoid, s aft of the root leading edge and h
-/// from the root: ∫dA, ∫s dA, ∫h dA, ∫s² dA, ∫h² dA, ∫s h dA.
-struct Planform {
-    area: f64,
-    s: f64,
-    h: f64,
-    ss: f64,
-    hh: f64,
-    sh: f64,
-}
-
 impl TrapezoidalFin {
     pub fn new(
         root_chord_m: f64,
@@ -303,29 +310,6 @@ impl TrapezoidalFin {
         }
     }
 
-    /// Closed-form moments. The leading edge is s = βh and the trailing edge
-    /// s = c_r + αh (β = sweep/b, α = (sweep + c_t − c_r)/b), so each moment is
-    /// a polynomial integral over h in [0, b]:
-    /// ∫s dA = ½∫(te² − le²) dh, ∫s² dA = ⅓∫(te³ − le³) dh, ∫sh dA = ½∫h(te² − le²) dh.
-    fn planform(&self) -> Planform {
-        let (cr, ct, b) = (self.root_chord_m, self.tip_chord_m, self.span_m);
-        let beta = self.sweep_m / b;
-        let alpha = (self.sweep_m + ct - cr) / b;
-        let (b2, b3, b4) = (b * b, b * b * b, b * b * b * b);
-        Planform {
-            area: b * (cr + ct) / 2.0,
-            h: b2 * (cr + 2.0 * ct) / 6.0,
-            hh: b3 * (cr + 3.0 * ct) / 12.0,
-            s: 0.5 * (cr * cr * b + cr * alpha * b2 + (alpha * alpha - beta * beta) * b3 / 3.0),
-            ss: (cr.powi(3) * b
-                + 1.5 * cr * cr * alpha * b2
-                + cr * alpha * alpha * b3
-                + (alpha.powi(3) - beta.powi(3)) * b4 / 4.0)
-                / 3.0,
-            sh: 0.5 * (cr * cr * b2 / 2.0 + 2.0 * cr * alpha * b3 / 3.0 + (alpha * alpha - beta * beta) * b4 / 4.0),
-        }
-    }
-
     pub fn validate(&self, path: &str) -> SdpsResult<()> {
         positive(path, "root_chord_m", self.root_chord_m)?;
         non_negative(path, "tip_chord_m", self.tip_chord_m)?;
@@ -336,19 +320,12 @@ impl TrapezoidalFin {
         Ok(())
     }
 
-    /// With X = −s, Y = r_b + h, Z in [−t/2, t/2]: ∫X² = t∫s², ∫Y² = t∫(r_b + h)²,
-    /// ∫Z² = A t³/12, ∫XY = −t∫s(r_b + h); ∫XZ = ∫YZ = 0.
+    /// The plate of the trapezoid's planform (see [`plate_origin_moments`] and
+    /// the trapezoid's moments in [`super::planform`]).
     pub fn volume_properties(&self, path: &str) -> SdpsResult<VolumeProperties> {
         self.validate(path)?;
-        let p = self.planform();
-        let (t, rb) = (self.thickness_m, self.body_radius_m);
-        let v = t * p.area;
-        let first = Vector3::new(-t * p.s, t * (rb * p.area + p.h), 0.0);
-        let xx = t * p.ss;
-        let yy = t * (rb * rb * p.area + 2.0 * rb * p.h + p.hh);
-        let zz = p.area * t.powi(3) / 12.0;
-        let xy = -t * (rb * p.s + p.sh);
-        let about_origin = Matrix3::new(yy + zz, -xy, 0.0, -xy, xx + zz, 0.0, 0.0, 0.0, xx + yy);
+        let m = trapezoid_moments(self.root_chord_m, self.tip_chord_m, self.span_m, self.sweep_m);
+        let (v, first, about_origin) = plate_origin_moments(&m, self.thickness_m, self.body_radius_m);
         Ok(VolumeProperties::from_origin_moments(v, first, about_origin))
     }
 }
