@@ -360,12 +360,16 @@ pub struct AeroGeometry {
     /// Sections aft of the nose, fore to aft, each starting where the previous ends.
     #[serde(default)]
     pub body: Vec<BodySection>,
+    /// Planar fin sets (trapezoidal, elliptical or free-form).
     #[serde(default)]
     pub fins: Vec<FinSetGeometry>,
+    /// Tube fin sets.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tube_fins: Vec<TubeFinSetGeometry>,
+    /// Launch lugs (drag only).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub launch_lugs: Vec<LaunchLugGeometry>,
+    /// Rail buttons, one entry per button (drag only).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rail_buttons: Vec<RailButtonGeometry>,
     /// Surface roughness height, m (default 60e-6, OpenRocket's "regular paint").
