@@ -459,6 +459,28 @@ impl Prepared {
             };
             acc.add(self.segment_owner[i], |d| &mut d.transition_pressure, cd);
         }
+        // A radius step between consecutive sections (OpenRocket's
+        // BarrowmanCalculator): a step up is a blunt face, the stagnation
+        // drag on the area increase, the aft section's; a step down a base,
+        // base drag on the area decrease, the fore section's, motor on or off.
+        let mut step_base = 0.0;
+        for i in 1..self.segments.len() {
+            let (prev, next) = (self.segments[i - 1].r1, self.segments[i].r0);
+            let da = PI * (next * next - prev * prev);
+            if da > 1e-15 {
+                acc.add(
+                    self.segment_owner[i],
+                    |d| &mut d.transition_pressure,
+                    stagnation_drag(m) * da / a_ref,
+                );
+            } else if da < -1e-15 {
+                let cd = base_drag(m) * -da / a_ref;
+                if !overridden(self.segment_owner[i - 1]) {
+                    step_base += cd;
+                }
+                acc.add(self.segment_owner[i - 1], |d| &mut d.base_power_off, cd);
+            }
+        }
         let v = mf * speed_of_sound;
         for f in &self.fins {
             acc.add(f.owner, |d| &mut d.fin_pressure, f.pressure_drag(m, a_ref));
@@ -492,6 +514,7 @@ impl Prepared {
         if self.owners[base_owner].cd_override.is_none() {
             acc.breakdown.base_power_on = base * (self.base_area - self.exit_area).max(0.0) / a_ref;
         }
+        acc.breakdown.base_power_on += step_base;
         for (i, o) in self.owners.iter().enumerate() {
             if let Some(cd) = o.cd_override {
                 acc.breakdown.overridden += cd;
