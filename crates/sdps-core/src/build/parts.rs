@@ -463,7 +463,12 @@ fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
             planform.validate(&format!("{COMPONENTS_KEY}.{}", c.name))?;
             let thickness = r.positive("thickness_m", c.thickness_m)?;
             let body = r.body_diameter(case)?;
-            let fillet = r.non_negative("fillet_radius_m", c.fillet_radius_m.unwrap_or(0.0))?;
+            let fillet = bounds::within(
+                &r.key("fillet_radius_m"),
+                r.non_negative("fillet_radius_m", c.fillet_radius_m.unwrap_or(0.0))?,
+                bounds::MAX_DIMENSION_M,
+                "m",
+            )?;
             let relative_volume = match c.cross_section.unwrap_or_default() {
                 FinProfile::Square => 1.0,
                 FinProfile::Rounded => 0.99,

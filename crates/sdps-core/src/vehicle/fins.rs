@@ -79,7 +79,7 @@ impl FilletSection {
         }
         let t = rf + rb;
         let (ti, to) = ((rf / t).asin(), (rf / t).acos());
-        let yc = (t * t - rf * rf).sqrt();
+        let yc = ((t - rf) * (t + rf)).sqrt();
         let tri = yc * rf / 2.0;
         let tri_c = [2.0 * yc / 3.0, rf / 3.0];
         let body = ti * rb * rb / 2.0;

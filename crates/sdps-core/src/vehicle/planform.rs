@@ -443,11 +443,11 @@ fn polygon_integrals(points: &[[f64; 2]]) -> PlanformIntegrals {
             x2 += wgt * s2;
             xy += wgt * s3;
         }
+        // The local sweep's cosine h / hypot(h, dx) (hypot: no underflow for tiny strips).
         let mid = |k: usize| 0.5 * (edge_x[k][0] + edge_x[k][1]);
-        let dmid = mid(2) - mid(0);
-        cos_mid += h * h / (h * h + dmid * dmid).sqrt();
-        let dle = edge_x[2][0] - edge_x[0][0];
-        le_cos2 += h * h * h / (h * h + dle * dle);
+        cos_mid += h * (h / h.hypot(mid(2) - mid(0)));
+        let cos_le = h / h.hypot(edge_x[2][0] - edge_x[0][0]);
+        le_cos2 += h * cos_le * cos_le;
     }
     let span = levels.last().copied().unwrap_or(0.0);
     PlanformIntegrals {
