@@ -127,13 +127,13 @@ fn normal_force_stays_physical_to_high_alpha() {
     // Small angles: the linear slope (the crossflow terms are second order in alpha).
     let p = mach_points(&g, &r, &[0.3], 0.0).unwrap()[0].clone();
     let a = 0.01f64.to_radians();
-    let (cn1, _) = normal_force(&g, &r, 0.3, a);
+    let (cn1, _) = normal_force(&g, &r, 0.3, a).unwrap();
     assert!((cn1 / a / p.cn_alpha_per_rad - 1.0).abs() < 1e-3);
     // Broadside: only crossflow, CN = 1.1 A_plan/A_ref + 1.2 (N/2) A_fin/A_ref, centroid-weighted CP.
-    let (cn90, cp90) = normal_force(&g, &r, 0.3, PI / 2.0);
+    let (cn90, cp90) = normal_force(&g, &r, 0.3, PI / 2.0).unwrap();
     assert!(cn90 > 0.0 && cp90 > 0.5 && cp90 < 2.0, "{cn90} {cp90}");
     for a_deg in [0.0f64, 5.0, 15.0, 30.0, 60.0, 90.0, 120.0, 170.0] {
-        let (cn, cp) = normal_force(&g, &r, 0.8, a_deg.to_radians());
+        let (cn, cp) = normal_force(&g, &r, 0.8, a_deg.to_radians()).unwrap();
         assert!(
             cn >= 0.0 && cn.is_finite() && (0.0..=2.0).contains(&cp),
             "{a_deg}: {cn} {cp}"

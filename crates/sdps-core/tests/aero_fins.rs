@@ -400,13 +400,13 @@ fn high_alpha_is_continuous_for_every_fin_type() {
         ("tube", rocket(vec![], vec![tubes])),
     ] {
         for mach in [0.3, 1.2, 2.5] {
-            let (cn90, _) = normal_force(&g, &reference(), mach, PI / 2.0);
+            let (cn90, _) = normal_force(&g, &reference(), mach, PI / 2.0).unwrap();
             let slope = point(&g, mach).cn_alpha_per_rad;
             let h = 0.01f64.to_radians();
             let bound = 2.0 * (slope + 2.0 * cn90) * h;
-            let mut prev = normal_force(&g, &reference(), mach, 0.0).0;
+            let mut prev = normal_force(&g, &reference(), mach, 0.0).unwrap().0;
             for i in 1..=18000 {
-                let (cn, cp) = normal_force(&g, &reference(), mach, i as f64 * h);
+                let (cn, cp) = normal_force(&g, &reference(), mach, i as f64 * h).unwrap();
                 // >= 0 up to the rounding of sin(pi) ~ 1e-16 at 180 deg.
                 assert!(
                     cn >= -1e-12 && cn.is_finite(),

@@ -200,6 +200,7 @@ impl DragAccount<'_> {
 }
 
 impl Prepared {
+    /// Of a geometry that passed [`AeroGeometry::validate`].
     fn new(g: &AeroGeometry, r: &Reference) -> Self {
         let segments = g.segments();
         let length = g.length_m();
@@ -615,9 +616,15 @@ pub fn mach_points(
         .collect())
 }
 
-/// Normal-force coefficient and CP at (Mach, total alpha in rad).
-pub fn normal_force(geometry: &AeroGeometry, reference: &Reference, mach: f64, alpha_rad: f64) -> (f64, f64) {
-    Prepared::new(geometry, reference).normal_force(mach, alpha_rad, reference.area_m2)
+/// Normal-force coefficient and CP at (Mach, total alpha in rad) of a checked geometry.
+pub fn normal_force(
+    geometry: &AeroGeometry,
+    reference: &Reference,
+    mach: f64,
+    alpha_rad: f64,
+) -> SdpsResult<(f64, f64)> {
+    geometry.validate("aerodynamics.geometry")?;
+    Ok(Prepared::new(geometry, reference).normal_force(mach, alpha_rad, reference.area_m2))
 }
 
 /// Builds the coefficient table of a geometry. CA(alpha) = CA0 cos(a) |cos(a)|:

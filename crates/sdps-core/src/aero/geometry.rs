@@ -394,8 +394,6 @@ pub struct Segment {
     pub is_nose: bool,
     /// Surface roughness height, m (resolved: the section's own or the geometry's).
     pub roughness_m: f64,
-    /// Index of the piece it belongs to: 0 the nose, i + 1 the body section i.
-    pub piece: usize,
 }
 
 impl NoseGeometry {
@@ -578,10 +576,9 @@ impl AeroGeometry {
             r1: r,
             is_nose: true,
             roughness_m: self.nose.roughness_m.unwrap_or(self.roughness_m),
-            piece: 0,
         }];
         let mut x = self.nose.length_m;
-        for (i, s) in self.body.iter().enumerate() {
+        for s in &self.body {
             let r0 = s.diameter_m / 2.0;
             let r1 = s.aft_diameter_m.unwrap_or(s.diameter_m) / 2.0;
             out.push(Segment {
@@ -591,7 +588,6 @@ impl AeroGeometry {
                 r1,
                 is_nose: false,
                 roughness_m: s.roughness_m.unwrap_or(self.roughness_m),
-                piece: i + 1,
             });
             x += s.length_m;
         }
