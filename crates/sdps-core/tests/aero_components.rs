@@ -188,7 +188,8 @@ fn a_step_down_is_base_drag_of_the_fore_section() {
 #[test]
 fn an_override_replaces_exactly_its_components_drag() {
     let base = points(&everything());
-    let cases: [(&str, fn(&mut AeroGeometry, f64)); 5] = [
+    type Setter = fn(&mut AeroGeometry, f64);
+    let cases: [(&str, Setter); 5] = [
         ("nose", |g, cd| g.nose.cd_override = Some(cd)),
         ("body[2]", |g, cd| g.body[2].cd_override = Some(cd)),
         ("fins[0]", |g, cd| g.fins[0].cd_override = Some(cd)),

@@ -133,6 +133,7 @@ fn elliptical_fins_match_their_closed_forms() {
 /// - the trapezoid of root c_r and tip (pi/2 - 1) c_r: MAC 0.80495 c_r, its
 ///   leading edge 0.09753 c_r aft of the root's, CP 0.29877 c_r; the
 ///   ellipse's 0.28779 c_r: -0.01098, 1.1 % of c_r forward.
+///
 /// The total CP moves by CN_f/(2 + CN_f) of that (N09 eq. 3.29).
 #[test]
 fn elliptical_fin_against_its_trapezoids() {
@@ -368,8 +369,8 @@ fn tube_fins_match_the_ring_airfoil() {
 /// sampled every 0.01 deg, CN never jumps by more than what its largest
 /// slope allows over a step (sum of |CN_alpha| of the components plus twice
 /// the broadside crossflow, times the step, with a factor 2 of margin), stays
-/// >= 0 (to 1e-12), and the CP stays on the body. A discontinuity would show as a jump
-/// of the order of CN itself, thousands of times the bound.
+/// at least 0 (to 1e-12), and the CP stays on the body. A discontinuity would show as a
+/// jump of the order of CN itself, thousands of times the bound.
 #[test]
 fn high_alpha_is_continuous_for_every_fin_type() {
     let tubes = TubeFinSetGeometry {
