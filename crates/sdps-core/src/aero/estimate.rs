@@ -129,7 +129,7 @@ pub struct MachPoint {
     pub cl_forcing: f64,
     /// Each component's share of `drag.power_off()` and `cn_alpha_per_rad`,
     /// in the geometry's order (nose, body, fins, tube fins, lugs, buttons);
-    /// the shares sum to the totals. `sdps aero` prints them.
+    /// the shares sum to the totals: what `sdps aero` is to print for each component.
     pub components: Vec<ComponentShare>,
 }
 
@@ -671,10 +671,17 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
             }
         }
     }
-    let table = AeroTable::from_rows(
-        Path::new("(estimated from aerodynamics.geometry)"),
-        rows,
-        vec!["estimated from the geometry (Barrowman / Niskanen 2009 build-up)".into()],
-    )?;
+    let mut notes = vec!["estimated from the geometry (Barrowman / Niskanen 2009 build-up)".to_string()];
+    if !geometry.tube_fins.is_empty() && grid.mach.iter().any(|&m| m > 0.8) {
+        notes.push(
+            "tube fins: Ribner's incompressible ring-airfoil slope at every Mach number (as OpenRocket); \
+             above Mach 0.8 outside the range of that model"
+                .into(),
+        );
+    }
+    if points.iter().any(|p| p.cl_forcing != 0.0) {
+        notes.push("fin cant: the roll forcing (MachPoint.cl_forcing) has no table column yet".into());
+    }
+    let table = AeroTable::from_rows(Path::new("(estimated from aerodynamics.geometry)"), rows, notes)?;
     Ok(Estimate { table, points })
 }
