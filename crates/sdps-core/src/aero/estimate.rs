@@ -121,7 +121,12 @@ pub struct MachPoint {
     pub cn_alpha_fins_per_rad: f64,
     /// Roll damping per unit p d / 2V, on the reference area and diameter.
     pub clp: f64,
+    /// Pitch damping about `Reference::cg_station_m`, per unit q d / 2V.
     pub cmq: f64,
+    /// Normal force from the pitch rate about the same point, per unit q d / 2V
+    /// (positive with the lifting surfaces aft; docs/models/aero-rates.md): with
+    /// `cmq` and `cn_alpha_per_rad` it moves the damping to any CG exactly.
+    pub cn_q: f64,
     /// Roll-moment coefficient at zero roll rate from the fins' cant, on the
     /// reference area and diameter like `clp` (N09 eq. 3.66). Positive
     /// `cant_deg` gives a positive roll moment about +x body (nose forward);
@@ -540,6 +545,7 @@ impl Prepared {
         };
         for l in &self.lifts {
             out.cmq -= 2.0 * l.cn_alpha * ((l.x_cp - r.cg_station_m) / d).powi(2);
+            out.cn_q += 2.0 * l.cn_alpha * (l.x_cp - r.cg_station_m) / d;
             out.cn_alpha[l.owner] += l.cn_alpha;
         }
         for f in &self.fins {
@@ -547,6 +553,7 @@ impl Prepared {
             out.cna_fins += cna;
             out.cn_alpha[f.owner] += cna;
             out.cmq -= 2.0 * cna * ((f.cp_station(m) - r.cg_station_m) / d).powi(2);
+            out.cn_q += 2.0 * cna * (f.cp_station(m) - r.cg_station_m) / d;
             out.clp += f.clp(m, a_ref, d);
             out.cl_forcing += f.roll_forcing(m, a_ref, d);
         }
@@ -555,6 +562,7 @@ impl Prepared {
             out.cna_fins += cna;
             out.cn_alpha[t.owner] += cna;
             out.cmq -= 2.0 * cna * ((t.cp_station(m) - r.cg_station_m) / d).powi(2);
+            out.cn_q += 2.0 * cna * (t.cp_station(m) - r.cg_station_m) / d;
             out.clp += t.clp(a_ref, d);
             out.cl_forcing += t.roll_forcing(a_ref, d);
         }
@@ -567,6 +575,8 @@ impl Prepared {
 struct Damping {
     clp: f64,
     cmq: f64,
+    /// Normal force per unit q d / 2V about the reference CG: 2 sum CN_alpha_i (x_i - x_cg) / d.
+    cn_q: f64,
     cna_fins: f64,
     cl_forcing: f64,
     cn_alpha: Vec<f64>,
@@ -599,6 +609,7 @@ pub fn mach_points(
                 cn_alpha_fins_per_rad: damp.cna_fins,
                 clp: damp.clp,
                 cmq: damp.cmq,
+                cn_q: damp.cn_q,
                 cl_forcing: damp.cl_forcing,
                 components: p
                     .owners
@@ -657,6 +668,9 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
                 for (k_axis, v) in cols {
                     rows.axes[k_axis].get_or_insert_with(Vec::new).push(v);
                 }
+                // The rate derivatives are about the reference CG (the flight moves them to the
+                // current CG with the slope of the lifting surfaces, docs/models/aero-rates.md);
+                // the yaw pair equals the pitch pair for an axisymmetric vehicle.
                 for (c, v) in [
                     (Coef::Ca, ca0 * k),
                     (Coef::Cn, cn),
@@ -664,6 +678,10 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
                     (Coef::Clp, pt.clp),
                     (Coef::Cmq, pt.cmq),
                     (Coef::Cnr, pt.cmq),
+                    (Coef::CnQ, pt.cn_q),
+                    (Coef::CyR, pt.cn_q),
+                    (Coef::CnAlpha, pt.cn_alpha_per_rad),
+                    (Coef::ClForcing, pt.cl_forcing),
                 ] {
                     rows.coefs[c as usize].get_or_insert_with(Vec::new).push(v);
                 }
@@ -678,9 +696,6 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
              above Mach 0.8 outside the range of that model"
                 .into(),
         );
-    }
-    if points.iter().any(|p| p.cl_forcing != 0.0) {
-        notes.push("fin cant: the roll forcing (MachPoint.cl_forcing) has no table column yet".into());
     }
     let table = AeroTable::from_rows(Path::new("(estimated from aerodynamics.geometry)"), rows, notes)?;
     Ok(Estimate { table, points })
