@@ -304,3 +304,26 @@ fn case_components_reach_the_estimate_by_name() {
         assert!((cd - p.drag.power_off()).abs() < 1e-12 * p.drag.power_off());
     }
 }
+
+/// Parts inside the body leave its outer shape alone, also where they stand
+/// out of its aft end (a motor tube with overhang, as in OpenRocket's designs):
+/// the estimate equals the one without them to 1e-12. Without this rule the
+/// tube's 15 mm radius would become a last body section of 10 mm and its base,
+/// cutting the base drag of the 50 mm airframe by 90 % (as it did for imported
+/// designs).
+#[test]
+fn inner_parts_standing_out_of_the_aft_end_are_not_the_outer_body() {
+    // The case above without its flared base transition: the airframe ends at 1.6 m.
+    let (head, rest) = CASE.split_once("[[vehicle.components]]\nname = \"base hack\"").unwrap();
+    let no_hack = format!("{head}{}", &rest[rest.find("[[vehicle.components]]").unwrap()..]);
+    let motor_tube = "\n[[vehicle.components]]\nname = \"motor tube\"\nshape = \"tube\"\nposition_m = 1.3\n\
+                      length_m = 0.31\nouter_diameter_m = 0.03\nwall_m = 0.001\nmaterial = \"cardboard\"\n";
+    let plain = estimated_aerodynamics(&Case::from_toml_str(&no_hack, Path::new(".")).unwrap()).unwrap();
+    let with_tube =
+        estimated_aerodynamics(&Case::from_toml_str(&format!("{no_hack}{motor_tube}"), Path::new(".")).unwrap())
+            .unwrap();
+    for (a, b) in plain.points.iter().zip(&with_tube.points) {
+        assert!((a.drag.power_off() - b.drag.power_off()).abs() <= 1e-12 * a.drag.power_off());
+        assert!((a.cp_station_m - b.cp_station_m).abs() <= 1e-12 * a.cp_station_m);
+    }
+}

@@ -745,10 +745,12 @@ impl AeroGeometry {
         let nose = nose.ok_or_else(|| {
             SdpsError::Config("vehicle.components: no nose cone at position_m = 0 for the aerodynamics estimate".into())
         })?;
+        let body_end = outer_body_end(nose.length_m, nose.diameter_m / 2.0, &pieces);
         // Breakpoints of the outer profile aft of the nose.
         let mut xs: Vec<f64> = pieces
             .iter()
             .flat_map(|p| [p.x0, p.x1])
+            .map(|x| x.min(body_end))
             .filter(|x| *x > nose.length_m)
             .collect();
         xs.push(nose.length_m);
@@ -828,6 +830,36 @@ struct Piece {
     roughness_m: Option<f64>,
     cd_override: Option<f64>,
     name: String,
+}
+
+/// Where the outer body ends: the chain of pieces aft of the nose, each one
+/// starting at the chain's aft end (a stacked body tube, a transition) or
+/// reaching across it flush with the outside (a tube over a joint). Parts
+/// inside the body never extend it, even where they stand out of its aft end
+/// (a motor tube or motor case with overhang, as OpenRocket's designs have):
+/// OpenRocket's outer shape is its external components only, and the base
+/// drag acts on the aft end of the last of them.
+fn outer_body_end(nose_length_m: f64, nose_radius_m: f64, pieces: &[Piece]) -> f64 {
+    const TOL: f64 = 1e-9;
+    let (mut end, mut r_end) = (nose_length_m, nose_radius_m);
+    loop {
+        let next = pieces
+            .iter()
+            .filter(|p| p.x1 > end + TOL && p.x0 <= end + TOL)
+            .filter(|p| (p.x0 - end).abs() <= TOL || p.radius_at(end) >= r_end * (1.0 - 1e-6))
+            .map(|p| p.x1)
+            .fold(f64::NAN, f64::max);
+        if next.is_nan() {
+            return end;
+        }
+        end = next;
+        let just_fore = end - 1e-7 * (end - nose_length_m);
+        r_end = pieces
+            .iter()
+            .filter(|p| just_fore >= p.x0 - TOL && just_fore <= p.x1 + TOL)
+            .map(|p| p.radius_at(just_fore))
+            .fold(0.0, f64::max);
+    }
 }
 
 impl Piece {
