@@ -566,3 +566,19 @@ fn the_schema_describes_components() {
         assert!(schema.contains(key), "{key}");
     }
 }
+
+/// A component of `mass_kg = 0` weighs nothing (OpenRocket's mass override of 0,
+/// or a mass counted in another component) but stays a shape: the vehicle's
+/// mass properties equal those without it, exactly; a negative mass is refused.
+#[test]
+fn a_massless_component_adds_no_mass() {
+    let hack = "\n[[vehicle.components]]\nname = \"flare\"\nshape = \"transition\"\nposition_m = 2.5\n\
+                length_m = 0.3\nfore_diameter_m = 0.2\naft_diameter_m = 0.3\nwall_m = 0.002\nmass_kg = 0.0\n";
+    let without = vehicle_parts(&case(BODY).unwrap()).unwrap().unwrap().fixed_mass_properties().unwrap();
+    let with = vehicle_parts(&case(&format!("{BODY}{hack}")).unwrap()).unwrap().unwrap().fixed_mass_properties().unwrap();
+    assert_eq!(with.mass_kg, without.mass_kg);
+    assert_eq!(with.cg_m, without.cg_m);
+    assert_eq!(with.inertia_cg_kg_m2, without.inertia_cg_kg_m2);
+    let e = err(&format!("{BODY}{}", hack.replace("mass_kg = 0.0", "mass_kg = -1.0")));
+    assert!(e.starts_with("vehicle.components.flare.mass_kg = -1"), "{e}");
+}

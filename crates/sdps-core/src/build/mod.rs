@@ -291,7 +291,8 @@ pub fn vehicle_length_m(case: &Case) -> f64 {
     })
 }
 
-/// The rail guides of `[launch.rail]`, checked: both stations or neither, the
+/// The rail guides of `[launch.rail]` (else of the components' launch lugs and
+/// rail buttons), checked: both stations or neither, the
 /// forward guide ahead of the aft one, the aft one at most at the vehicle's
 /// aft end ([`vehicle_length_m`]), and the forward one on the rail at the start.
 pub fn rail_guides(case: &Case) -> SdpsResult<Option<RailGuides>> {
@@ -299,7 +300,18 @@ pub fn rail_guides(case: &Case) -> SdpsResult<Option<RailGuides>> {
         return Ok(None);
     };
     let (fore, aft) = match (rail.fore_guide_station_m, rail.aft_guide_station_m) {
-        (None, None) => return Ok(None),
+        (None, None) => {
+            // The launch lugs and rail buttons among the components: the forward
+            // guide is the fore end of the first, the aft guide the aft end of the last.
+            let guides = parts::vehicle_parts(case)?.map(|p| p.rail_guides()).unwrap_or_default();
+            let (Some(first), Some(last_aft)) = (
+                guides.first(),
+                guides.iter().map(|g| g.aft_station_m).reduce(f64::max),
+            ) else {
+                return Ok(None);
+            };
+            (first.fore_station_m, last_aft)
+        }
         (Some(f), Some(a)) => (f, a),
         (Some(f), None) => {
             return Err(SdpsError::invalid(

@@ -309,6 +309,11 @@ impl Reader<'_> {
             return bounds::positive_at_most(&self.key("density_kg_m3"), d, bounds::MAX_DENSITY_KG_M3, "kg/m^3")
                 .map(Fill::density);
         }
+        // 0 kg: a shape that weighs nothing (its mass counted elsewhere, as OpenRocket's
+        // mass and CG overrides put it); it still shapes the aerodynamics.
+        if c.mass_kg == Some(0.0) {
+            return Ok(Fill::mass(0.0));
+        }
         bounds::positive_at_most(
             &self.key("mass_kg"),
             c.mass_kg.unwrap_or(f64::NAN),

@@ -329,7 +329,8 @@ pub struct ComponentConfig {
     pub material: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,
-    /// The component's mass (for fins, the whole set), kg.
+    /// The component's mass (for fins, the whole set), kg; 0 for a shape that
+    /// weighs nothing (its mass counted elsewhere) but still shapes the aerodynamics.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_kg: Option<f64>,
     /// Number of fins.

@@ -414,7 +414,11 @@ impl VolumeProperties {
         }
         let density = match *fill {
             Fill::Density { density_kg_m3 } => positive(path, "density_kg_m3", density_kg_m3)?,
-            Fill::Mass { mass_kg } => positive(path, "mass_kg", mass_kg)? / self.volume_m3,
+            // A weighed mass of 0 is a shape the air sees but that weighs nothing (an
+            // OpenRocket component whose mass is overridden to 0, or counted elsewhere).
+            Fill::Mass { mass_kg } => {
+                crate::error::require_non_negative(&field(path, "mass_kg"), mass_kg)? / self.volume_m3
+            }
         };
         Ok(MassProperties::new(
             density * self.volume_m3,
