@@ -322,7 +322,18 @@ fn inner_parts_standing_out_of_the_aft_end_are_not_the_outer_body() {
     let with_tube =
         estimated_aerodynamics(&Case::from_toml_str(&format!("{no_hack}{motor_tube}"), Path::new(".")).unwrap())
             .unwrap();
-    for (a, b) in plain.points.iter().zip(&with_tube.points) {
+    // And with the flared base transition: a motor tube reaching into its narrow fore end
+    // (OpenRocket's "base drag hack" design) is still inside the body.
+    let hack_tube = motor_tube.replace("position_m = 1.3", "position_m = 1.5");
+    let hack = estimated_aerodynamics(&Case::from_toml_str(CASE, Path::new(".")).unwrap()).unwrap();
+    let hack_with_tube =
+        estimated_aerodynamics(&Case::from_toml_str(&format!("{CASE}{hack_tube}"), Path::new(".")).unwrap()).unwrap();
+    for (a, b) in plain
+        .points
+        .iter()
+        .zip(&with_tube.points)
+        .chain(hack.points.iter().zip(&hack_with_tube.points))
+    {
         assert!((a.drag.power_off() - b.drag.power_off()).abs() <= 1e-12 * a.drag.power_off());
         assert!((a.cp_station_m - b.cp_station_m).abs() <= 1e-12 * a.cp_station_m);
     }

@@ -182,7 +182,7 @@ fn estimated_table_round_trips_and_is_consistent() {
         .lines()
         .next()
         .unwrap()
-        .starts_with("mach,alpha_deg,ca_power_off,ca_power_on,cn,cp_station_m"));
+        .starts_with("mach,alpha_deg,ca_power_off,ca_power_on,cn,cn_alpha_per_rad,cp_station_m"));
     let back = sdps_core::aero::AeroTable::from_csv_str(std::path::Path::new("e.csv"), &text).unwrap();
     assert_eq!(back.grid, t.grid);
     t.check_cp_within(std::path::Path::new("e.csv"), g.length_m()).unwrap();

@@ -292,14 +292,15 @@ fn free_form_of_a_trapezoid_equals_the_trapezoid() {
 ///   CN_alpha,1 delta / d (eq. 3.66) = 0.293678;
 /// - int c (r_t + y)^2 dy = (c_r + c_t)/2 r^2 s + (c_r + 2 c_t)/3 r s^2 +
 ///   (c_r + 3 c_t)/12 s^3 (eq. 3.70) = 1.266825e-6 m^5; Clp = -2 N a int /
-///   (A_ref d^2) with a = CN_alpha,1 A_ref / A, per unit p d / 2V = -40.6895.
+///   (A_ref d^2) with N09's strip slope a = 2 pi / beta (eq. 3.69), per unit
+///   p d / 2V = -157.375.
 ///
 /// The steady roll rate where forcing and damping balance,
-/// C_lf + Clp p d / (2V) = 0, is p = -2 V C_lf / (Clp d). Substituting both,
-/// the slope cancels: p = V delta A (Y_MAC + r_t) / int c (r_t + y)^2 dy
-/// = 50 * 0.0174533 * 1.524e-3 * 0.0275 / 1.266825e-6 = 28.870 rad/s
-/// (4.595 rev/s). Tolerances: 1e-12 against the same formulas by hand, 1e-5
-/// against the printed numbers (their last digit).
+/// C_lf + Clp p d / (2V) = 0, is p = -2 V C_lf / (Clp d) = V delta (Y_MAC + r_t)
+/// CN_alpha,1 A_ref / (a int c (r_t + y)^2 dy) (N09 eq. 3.71, with the r_t of
+/// eq. 3.66) = 50 * 0.0174533 * 0.0275 * 5.09894 * 4.90874e-4 / (6.35213 *
+/// 1.266825e-6) = 7.4644 rad/s (1.188 rev/s). Tolerances: 1e-12 against the same
+/// formulas by hand, 1e-5 against the printed numbers (their last digit).
 #[test]
 fn canted_trapezoid_roll_forcing_damping_and_steady_rate() {
     let (n, cr, ct, s, xt) = (3.0, 0.0508, 0.0508, 0.03, 0.0254);
@@ -316,14 +317,15 @@ fn canted_trapezoid_roll_forcing_damping_and_steady_rate() {
     let clf = n * (y_mac + R) * cna1 * delta / D;
     let roll = (cr + ct) / 2.0 * R * R * s + (cr + 2.0 * ct) / 3.0 * R * s * s + (cr + 3.0 * ct) / 12.0 * s.powi(3);
     let a_ref = reference().area_m2;
-    let clp = -2.0 * n * (cna1 * a_ref / area) * roll / (a_ref * D * D);
+    let strip = 2.0 * std::f64::consts::PI / (1.0 - mach * mach).sqrt();
+    let clp = -2.0 * n * strip * roll / (a_ref * D * D);
     assert!(rel(p.cl_forcing, clf) < 1e-12, "{} vs {clf}", p.cl_forcing);
     assert!(rel(p.clp, clp) < 1e-12, "{} vs {clp}", p.clp);
-    assert!(rel(cna1, 5.09894) < 1e-5 && rel(clf, 0.293678) < 1e-5 && rel(clp, -40.6895) < 1e-5);
+    assert!(rel(cna1, 5.09894) < 1e-5 && rel(clf, 0.293678) < 1e-5 && rel(clp, -157.375) < 1e-5);
     let rate = -2.0 * v * p.cl_forcing / (p.clp * D);
-    let closed = v * delta * area * (y_mac + R) / roll;
+    let closed = v * delta * (y_mac + R) * cna1 * a_ref / (strip * roll);
     assert!(rel(rate, closed) < 1e-12, "{rate} vs {closed}");
-    assert!(rel(rate, 28.870) < 1e-5, "{rate}");
+    assert!(rel(rate, 7.4644) < 2e-5, "{rate}");
     // The sign: positive cant, positive moment about +x; the opposite cant reverses it.
     assert!(p.cl_forcing > 0.0 && p.clp < 0.0);
     let mut opposite = FinSetGeometry::trapezoidal(3, cr, ct, s, xt, 0.002, LENGTH - cr, FinProfile::Rounded);

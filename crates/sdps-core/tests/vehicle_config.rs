@@ -574,8 +574,16 @@ fn the_schema_describes_components() {
 fn a_massless_component_adds_no_mass() {
     let hack = "\n[[vehicle.components]]\nname = \"flare\"\nshape = \"transition\"\nposition_m = 2.5\n\
                 length_m = 0.3\nfore_diameter_m = 0.2\naft_diameter_m = 0.3\nwall_m = 0.002\nmass_kg = 0.0\n";
-    let without = vehicle_parts(&case(BODY).unwrap()).unwrap().unwrap().fixed_mass_properties().unwrap();
-    let with = vehicle_parts(&case(&format!("{BODY}{hack}")).unwrap()).unwrap().unwrap().fixed_mass_properties().unwrap();
+    let without = vehicle_parts(&case(BODY).unwrap())
+        .unwrap()
+        .unwrap()
+        .fixed_mass_properties()
+        .unwrap();
+    let with = vehicle_parts(&case(&format!("{BODY}{hack}")).unwrap())
+        .unwrap()
+        .unwrap()
+        .fixed_mass_properties()
+        .unwrap();
     assert_eq!(with.mass_kg, without.mass_kg);
     assert_eq!(with.cg_m, without.cg_m);
     assert_eq!(with.inertia_cg_kg_m2, without.inertia_cg_kg_m2);

@@ -454,7 +454,7 @@ fn vehicle_report(case: &PyCase) -> PyResult<String> {
 type PointColumn = (&'static str, fn(&MachPoint) -> f64);
 
 /// The columns of the per-Mach estimate, in order.
-const POINT_COLUMNS: [PointColumn; 13] = [
+const POINT_COLUMNS: [PointColumn; 17] = [
     ("mach", |p| p.mach),
     ("cd_power_off", |p| p.drag.power_off()),
     ("cd_power_on", |p| p.drag.power_on()),
@@ -463,12 +463,49 @@ const POINT_COLUMNS: [PointColumn; 13] = [
     ("cd_transition_pressure", |p| p.drag.transition_pressure),
     ("cd_fin_pressure", |p| p.drag.fin_pressure),
     ("cd_base_power_off", |p| p.drag.base_power_off),
+    ("cd_protuberance", |p| p.drag.protuberance),
+    ("cd_overridden", |p| p.drag.overridden),
     ("cn_alpha_per_rad", |p| p.cn_alpha_per_rad),
     ("cn_alpha_fins_per_rad", |p| p.cn_alpha_fins_per_rad),
     ("cp_station_m", |p| p.cp_station_m),
     ("clp", |p| p.clp),
     ("cmq", |p| p.cmq),
+    ("cn_q", |p| p.cn_q),
+    ("cl_forcing", |p| p.cl_forcing),
 ];
+
+/// Each component's share at each Mach number: `name`, `mach`, `cd_power_off`,
+/// `cn_alpha_per_rad` (long format, one row per component and Mach number).
+fn shares_dict<'py>(py: Python<'py>, points: &[MachPoint]) -> PyResult<Bound<'py, PyDict>> {
+    let rows: Vec<(&MachPoint, &sdps_core::aero::estimate::ComponentShare)> = points
+        .iter()
+        .flat_map(|p| p.components.iter().map(move |c| (p, c)))
+        .collect();
+    let d = PyDict::new(py);
+    d.set_item(
+        "name",
+        rows.iter().map(|(_, c)| c.name.clone()).collect::<Vec<String>>(),
+    )?;
+    d.set_item(
+        "mach",
+        rows.iter().map(|(p, _)| p.mach).collect::<Vec<f64>>().into_pyarray(py),
+    )?;
+    d.set_item(
+        "cd_power_off",
+        rows.iter()
+            .map(|(_, c)| c.cd_power_off)
+            .collect::<Vec<f64>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "cn_alpha_per_rad",
+        rows.iter()
+            .map(|(_, c)| c.cn_alpha_per_rad)
+            .collect::<Vec<f64>>()
+            .into_pyarray(py),
+    )?;
+    Ok(d)
+}
 
 /// Per-Mach estimate as a dict of arrays.
 fn points_dict<'py>(py: Python<'py>, points: &[MachPoint]) -> PyResult<Bound<'py, PyDict>> {
@@ -493,13 +530,14 @@ fn estimate_aero<'py>(py: Python<'py>, case: &PyCase) -> PyResult<Bound<'py, PyD
         ),
         "Barrowman / Niskanen (2009) component build-up; see docs/models/aerodynamics.md".to_string(),
         format!(
-            "reference area {} m^2; damping about the dry CG; Reynolds number at {} m",
+            "reference area {} m^2; rate derivatives about the dry CG (moved to the current CG in flight); Reynolds number at {} m",
             build::reference_area_m2(&case.inner),
             case.inner.aerodynamics.estimate_altitude_m
         ),
     ];
     d.set_item("table_csv", est.table.to_csv_string(&comments))?;
     d.set_item("points", points_dict(py, &est.points)?)?;
+    d.set_item("components", shares_dict(py, &est.points)?)?;
     d.set_item("notes", est.table.notes.clone())?;
     Ok(d)
 }

@@ -141,12 +141,23 @@ impl PlanarFins {
     }
 
     /// Roll damping per unit p d / 2V: -2 N a int c (r_t + y)^2 dy / (A_ref d^2)
-    /// by strip theory (N09 eqs. 3.68-3.70), with a the fin's
-    /// three-dimensional slope on its own area (N09 uses the 2-D 2 pi/beta,
-    /// which diverges at Mach 1).
+    /// by strip theory (N09 eqs. 3.68-3.70). Each strip carries the
+    /// two-dimensional slope a of N09: 2 pi / beta subsonic (eq. 3.38 as used in
+    /// eq. 3.69) and the linear supersonic strip slope 4 / beta (the K1 = 2/beta
+    /// term of eq. 3.41 on both faces), faired between Mach 0.9 and 1.5 as the
+    /// fin slope is (where 2 pi / beta diverges). The three-dimensional slope of
+    /// the whole fin would damp about 4 times less than this and than
+    /// OpenRocket's stored roll of simulation-extensions.ork
+    /// (docs/validation/aerodynamics-openrocket.md, "Roll").
     pub fn clp(&self, m: f64, a_ref: f64, d: f64) -> f64 {
-        let slope_own = self.cn_alpha_one(m, a_ref) * a_ref / self.area;
-        -2.0 * self.n * slope_own * self.roll_integral / (a_ref * d * d)
+        let strip_slope = transonic(
+            m,
+            0.9,
+            1.5,
+            |mm| 2.0 * PI / (1.0 - mm * mm).max(1e-6).sqrt(),
+            |mm| 4.0 / (mm * mm - 1.0).max(1e-6).sqrt(),
+        );
+        -2.0 * self.n * strip_slope * self.roll_integral / (a_ref * d * d)
     }
 
     /// Wetted area with the thickness correction (1 + 2 t / MAC), both faces

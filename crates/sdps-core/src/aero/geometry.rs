@@ -745,7 +745,13 @@ impl AeroGeometry {
         let nose = nose.ok_or_else(|| {
             SdpsError::Config("vehicle.components: no nose cone at position_m = 0 for the aerodynamics estimate".into())
         })?;
-        let body_end = outer_body_end(nose.length_m, nose.diameter_m / 2.0, &pieces);
+        let (is_outer, body_end) = outer_chain(nose.length_m, nose.diameter_m / 2.0, &pieces);
+        let pieces: Vec<Piece> = pieces
+            .into_iter()
+            .zip(is_outer)
+            .filter(|(_, o)| *o)
+            .map(|(p, _)| p)
+            .collect();
         // Breakpoints of the outer profile aft of the nose.
         let mut xs: Vec<f64> = pieces
             .iter()
@@ -832,32 +838,39 @@ struct Piece {
     name: String,
 }
 
-/// Where the outer body ends: the chain of pieces aft of the nose, each one
+/// The pieces that form the outer body: the chain aft of the nose, each piece
 /// starting at the chain's aft end (a stacked body tube, a transition) or
 /// reaching across it flush with the outside (a tube over a joint). Parts
-/// inside the body never extend it, even where they stand out of its aft end
-/// (a motor tube or motor case with overhang, as OpenRocket's designs have):
-/// OpenRocket's outer shape is its external components only, and the base
-/// drag acts on the aft end of the last of them.
-fn outer_body_end(nose_length_m: f64, nose_radius_m: f64, pieces: &[Piece]) -> f64 {
+/// inside the body are never part of it, even where they stand out of its aft
+/// end or out of a flared transition's narrow fore end (a motor tube or motor
+/// case, as OpenRocket's designs have): OpenRocket's outer shape is its external
+/// components only, and the base drag acts on the aft end of the last of them.
+/// Returns the flags of the chain's pieces and the station where it ends.
+fn outer_chain(nose_length_m: f64, nose_radius_m: f64, pieces: &[Piece]) -> (Vec<bool>, f64) {
     const TOL: f64 = 1e-9;
+    let mut outer = vec![false; pieces.len()];
     let (mut end, mut r_end) = (nose_length_m, nose_radius_m);
     loop {
-        let next = pieces
-            .iter()
-            .filter(|p| p.x1 > end + TOL && p.x0 <= end + TOL)
-            .filter(|p| (p.x0 - end).abs() <= TOL || p.radius_at(end) >= r_end * (1.0 - 1e-6))
-            .map(|p| p.x1)
-            .fold(f64::NAN, f64::max);
+        let mut next = f64::NAN;
+        for (i, p) in pieces.iter().enumerate() {
+            let continues = p.x1 > end + TOL
+                && p.x0 <= end + TOL
+                && ((p.x0 - end).abs() <= TOL || p.radius_at(end) >= r_end * (1.0 - 1e-6));
+            if continues {
+                outer[i] = true;
+                next = next.max(p.x1);
+            }
+        }
         if next.is_nan() {
-            return end;
+            return (outer, end);
         }
         end = next;
         let just_fore = end - 1e-7 * (end - nose_length_m);
         r_end = pieces
             .iter()
-            .filter(|p| just_fore >= p.x0 - TOL && just_fore <= p.x1 + TOL)
-            .map(|p| p.radius_at(just_fore))
+            .zip(&outer)
+            .filter(|(p, &o)| o && just_fore >= p.x0 - TOL && just_fore <= p.x1 + TOL)
+            .map(|(p, _)| p.radius_at(just_fore))
             .fold(0.0, f64::max);
     }
 }

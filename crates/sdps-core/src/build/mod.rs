@@ -304,10 +304,9 @@ pub fn rail_guides(case: &Case) -> SdpsResult<Option<RailGuides>> {
             // The launch lugs and rail buttons among the components: the forward
             // guide is the fore end of the first, the aft guide the aft end of the last.
             let guides = parts::vehicle_parts(case)?.map(|p| p.rail_guides()).unwrap_or_default();
-            let (Some(first), Some(last_aft)) = (
-                guides.first(),
-                guides.iter().map(|g| g.aft_station_m).reduce(f64::max),
-            ) else {
+            let (Some(first), Some(last_aft)) =
+                (guides.first(), guides.iter().map(|g| g.aft_station_m).reduce(f64::max))
+            else {
                 return Ok(None);
             };
             (first.fore_station_m, last_aft)
