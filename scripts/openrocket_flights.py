@@ -27,7 +27,7 @@ SHARED = ROOT.parent / "shared" / "validation" / "openrocket"
 
 #: Notes that mean the flight is not the one OpenRocket flew (not compared).
 NOT_COMPARABLE = ("stages:", "pods are not flown", "cluster configuration", "motors in the configuration",
-                  "not flown by sdps yet", "no motor in the selected configuration")
+                  "not flown by sdps yet", "no motor in the selected configuration", "simulation extension")
 
 
 @dataclass

@@ -21,11 +21,26 @@ __all__ = ["Estimate", "estimate", "estimate_geometry", "plot"]
 
 @dataclass
 class Estimate:
-    """The estimated table (sdps CSV text) and its per-Mach summary at zero incidence."""
+    """The estimated table (sdps CSV text), its per-Mach summary at zero incidence, and each
+    component's share of CD (power off) and CN_alpha at each Mach number (``components``: one row
+    per component and Mach number; the shares sum to the totals)."""
 
     table_csv: str
     points: pd.DataFrame
     notes: list
+    components: pd.DataFrame
+
+    def shares(self, mach: float) -> pd.DataFrame:
+        """Each component's CD and CN_alpha at the tabulated Mach number nearest ``mach``, with its
+        percentage of the total: what a change to one component does."""
+        c = self.components
+        node = c["mach"].iloc[(c["mach"] - mach).abs().argmin()]
+        rows = c[c["mach"] == node].drop(columns="mach").reset_index(drop=True)
+        for col in ("cd_power_off", "cn_alpha_per_rad"):
+            total = rows[col].sum()
+            rows[col.split("_")[0] + "_percent" if col == "cd_power_off" else "cn_alpha_percent"] = (
+                100 * rows[col] / total if total else 0.0)
+        return rows[["name", "cd_power_off", "cd_percent", "cn_alpha_per_rad", "cn_alpha_percent"]]
 
     def write_table(self, path: str | os.PathLike) -> Path:
         path = Path(path)
@@ -36,7 +51,8 @@ class Estimate:
 def estimate(case: CaseLike) -> Estimate:
     """Estimates the aerodynamics of a case from its components (or its ``[aerodynamics.geometry]``)."""
     raw = _core.estimate_aero(load_case(case))
-    return Estimate(raw["table_csv"], pd.DataFrame({k: v for k, v in raw["points"].items()}), list(raw["notes"]))
+    return Estimate(raw["table_csv"], pd.DataFrame({k: v for k, v in raw["points"].items()}), list(raw["notes"]),
+                    pd.DataFrame({k: v for k, v in raw["components"].items()}))
 
 
 def estimate_geometry(geometry: dict, reference_area_m2: float, reference_diameter_m: float,

@@ -28,14 +28,25 @@ def main(args: argparse.Namespace) -> int:
     outdir = Path(args.output) if args.output else Path("out") / Path(args.case).stem
     outdir.mkdir(parents=True, exist_ok=True)
     table = est.write_table(outdir / "aero_table.csv")
+    shares_csv = outdir / "aero_components.csv"
+    est.components.to_csv(shares_csv, index=False, float_format="%.8g")
     flight = None if args.no_flight else sdps.simulate(case)
-    paths = [table] + aero.plot(est, outdir, flight)
+    paths = [table, shares_csv] + aero.plot(est, outdir, flight)
     p = est.points
     print(f"{'Mach':>6} {'CD off':>7} {'CD on':>7} {'CNa/rad':>8} {'CP m':>7}")
     for m in (0.1, 0.5, 0.8, 1.0, 1.2, 2.0, 3.0):
         row = p.iloc[(p["mach"] - m).abs().argmin()]
         print(f"{row['mach']:6.2f} {row['cd_power_off']:7.3f} {row['cd_power_on']:7.3f} "
               f"{row['cn_alpha_per_rad']:8.2f} {row['cp_station_m']:7.3f}")
+    for m in (0.3, 1.5):
+        if p["mach"].min() <= m <= p["mach"].max():
+            shares = est.shares(m)
+            node = est.components["mach"].iloc[(est.components["mach"] - m).abs().argmin()]
+            print(f"\neach component at Mach {node:g}:")
+            print(f"{'component':<28} {'CD':>7} {'% CD':>6} {'CNa/rad':>8} {'% CNa':>6}")
+            for r in shares.itertuples():
+                print(f"{r.name[:28]:<28} {r.cd_power_off:7.4f} {r.cd_percent:6.1f} {r.cn_alpha_per_rad:8.3f} "
+                      f"{r.cn_alpha_percent:6.1f}")
     if flight is not None:
         h = flight.history
         boost = h[h["phase"].isin(["powered", "coast"])]["static_margin_cal"].dropna()

@@ -15,33 +15,19 @@ events in :mod:`sdps.openrocket.conditions`; the motor database in
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 
 from sdps.errors import FileFormatError
-from sdps.openrocket.components import Capabilities, Converter
+from sdps.openrocket.components import Converter
 from sdps.openrocket.document import read_document
 from sdps.openrocket.tree import build_tree
 
-__all__ = ["import_ork", "ImportedCase", "OrkImportWarning", "capabilities"]
+__all__ = ["import_ork", "ImportedCase", "OrkImportWarning"]
 
 
 class OrkImportWarning(UserWarning):
     """Something of an OpenRocket design that sdps flies differently or not at all (named in the message)."""
-
-
-@lru_cache(maxsize=1)
-def capabilities() -> Capabilities:
-    """Which newer component kinds the sdps core accepts, read from its case schema."""
-    from sdps import case_schema
-
-    text = json.dumps(case_schema())
-    return Capabilities(
-        elliptical_fins='"elliptical_fins"' in text, freeform_fins='"freeform_fins"' in text,
-        tube_fins='"tube_fins"' in text, launch_lug='"launch_lug"' in text, rail_button='"rail_button"' in text,
-        fin_cant='"cant_deg"' in text, fin_fillet='"fillet_radius_m"' in text, cd_override='"cd_override"' in text)
 
 
 @dataclass

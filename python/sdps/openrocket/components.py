@@ -19,7 +19,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
-from sdps.openrocket.tree import AUTO, Placed, radius
+from sdps.openrocket.tree import AUTO, STACKED, Placed, is_auto, radius
 from sdps.openrocket.xmlvalues import Auto, Filled, flag, material_density, number, required, text
 
 #: OpenRocket's finishes (``ExternalComponent.Finish``) as sdps finishes.
@@ -91,18 +91,55 @@ def _inner_radius(node: Placed | None) -> float | None:
     return max(r - (0.0 if isinstance(t, Auto) else t), 0.0)
 
 
-def _outer_radius(node: Placed | None) -> float | None:
-    """The outside radius of a body or tube component, m; OpenRocket's automatic radius of an inner
-    tube or coupler is its parent's inside radius."""
+def _outer_radius(node: Placed | None, visiting: frozenset = frozenset()) -> float | None:
+    """The outside radius of a body or tube component, m. OpenRocket's automatic radii: a body tube's
+    is its neighbour's in the stack (the aft radius of the one before, else the fore radius of the one
+    after), an inner tube's or coupler's is its parent's inside radius."""
     if node is None:
         return None
     el, where = node.element, node.path
     if node.tag == "bodytube":
-        return radius(el, "radius", where)
+        auto = _stack_radius(node, "fore", visiting) if is_auto(el, "radius") else None
+        return radius(el, "radius", where, auto)
     if node.tag in ("innertube", "tubecoupler", "engineblock"):
         return radius(el, "outerradius", where, _inner_radius(node.parent))
     if node.tag in ("nosecone", "transition"):
-        return radius(el, "aftradius", where)
+        return _end_radius(node, "aft", visiting)
+    return None
+
+
+def _end_radius(node: Placed, end: str, visiting: frozenset = frozenset()) -> float | None:
+    """The fore or aft radius of a stacked component (nose, body tube, transition), automatic ones
+    resolved from the neighbours (the value cached in the file when they are automatic too)."""
+    el, where = node.element, node.path
+    if node.tag == "bodytube":
+        return _outer_radius(node, visiting)
+    if node.tag == "nosecone" and end == "fore":
+        return 0.0
+    if node.tag not in ("nosecone", "transition"):
+        return None
+    tag = f"{end}radius"
+    auto = _stack_radius(node, end, visiting) if is_auto(el, tag) else None
+    return radius(el, tag, where, auto)
+
+
+def _stack_radius(node: Placed, end: str, visiting: frozenset) -> float | None:
+    """The radius an automatic end takes from its neighbours in the stack: the fore end (and a body tube)
+    from the aft end of the component before, else from the fore end of the one after; an aft end from
+    the fore end of the component after, else from the one before."""
+    if id(node) in visiting:
+        return None
+    visiting = visiting | {id(node)}
+    siblings = [s for s in (node.parent.children if node.parent else []) if s.tag in STACKED]
+    i = siblings.index(node)
+    before = [(p, "aft") for p in reversed(siblings[:i])][:1]
+    after = [(p, "fore") for p in siblings[i + 1:]][:1]
+    for neighbour, side in (before + after if end == "fore" else after + before):
+        if id(neighbour) in visiting:
+            continue
+        r = _end_radius(neighbour, side, visiting)
+        if r:
+            return r
     return None
 
 
@@ -147,33 +184,30 @@ class Converter:
                                   "(its mass and drag are left out)")
         else:
             handler(node, None if covers_children else override)
-            cd = number(node.element, "overridecd", None, node.path)
-            if cd is not None and not isinstance(cd, Auto):
-                if self._has_cd_override():
-                    for comp in self.out.components[start:]:
-                        comp["cd_override"] = cd
-                else:
-                    self.out.notes.append(f"{node.path}: override CD {cd:g} not applied (sdps has no "
-                                          "per-component drag override yet)")
+        own_end = len(self.out.components)
         for child in node.children:
             self.convert(child)
+        cd = number(node.element, "overridecd", None, node.path)
+        if handler is not None and cd is not None and not isinstance(cd, Auto):
+            # OpenRocket's override CD stands for the component's own drag; with "override
+            # subcomponents" also for everything inside it (each outer part then carries it).
+            end = len(self.out.components) if flag(node.element, "overridesubcomponentscd") else own_end
+            for comp in self.out.components[start:end]:
+                if comp["shape"] not in _NOT_OUTER:
+                    comp["cd_override"] = cd
         if covers_children and override is not None:
             self.out.mass_overrides.append((start, len(self.out.components), override, node))
         cg = number(node.element, "overridecg", None, node.path)
         if cg is not None and not isinstance(cg, Auto) and len(self.out.components) > start:
-            end = len(self.out.components) if flag(node.element, "overridesubcomponentscg") else start + 1
+            end = len(self.out.components) if flag(node.element, "overridesubcomponentscg") else own_end
             self.out.cg_overrides.append((start, end, node.x_m + cg, node))
-
-    @staticmethod
-    def _has_cd_override() -> bool:
-        from sdps.openrocket import capabilities
-
-        return capabilities().cd_override
 
     # -- body components ---------------------------------------------------------------------------
     def _nosecone(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
-        r = required(el, "aftradius", where)
+        r = _end_radius(node, "aft")
+        if r is None:
+            r = required(el, "aftradius", where)
         shape = text(el, "shape", "ogive")
         param = number(el, "shapeparameter", None, where)
         comp: dict = {"name": node.name, "position_m": node.x_m, "length_m": node.length_m,
@@ -237,9 +271,11 @@ class Converter:
 
     def _bodytube(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
-        r = radius(el, "radius", where)
+        r = _outer_radius(node)
         if r is None:
-            r = self._neighbour_radius(node)
+            from sdps.errors import FileFormatError
+
+            raise FileFormatError(f"{where}: an automatic radius with no neighbour to take it from")
         comp = {"name": node.name, "shape": "tube", "position_m": node.x_m, "length_m": node.length_m,
                 "outer_diameter_m": 2 * r}
         t = number(el, "thickness", 0.0, where)
@@ -253,33 +289,13 @@ class Converter:
         if el.find("motormount") is not None:
             self.out.motor_mounts.append(node)
 
-    def _neighbour_radius(self, node: Placed) -> float:
-        """An automatic body radius: the aft radius of the component before it."""
-        siblings = node.parent.children if node.parent is not None else []
-        i = siblings.index(node)
-        for prev in reversed(siblings[:i]):
-            r = _outer_radius(prev)
-            if r is not None:
-                return r
-        for nxt in siblings[i + 1:]:
-            r = _outer_radius(nxt)
-            if r is not None:
-                return r
-        from sdps.errors import FileFormatError
-
-        raise FileFormatError(f"{node.path}: an automatic radius with no neighbour to take it from")
-
     def _transition(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
-        r0 = radius(el, "foreradius", where)
-        r1 = radius(el, "aftradius", where)
+        r0, r1 = _end_radius(node, "fore"), _end_radius(node, "aft")
         if r0 is None or r1 is None:
-            siblings = node.parent.children
-            i = siblings.index(node)
-            if r0 is None:
-                r0 = next((r for r in (_outer_radius(p) for p in reversed(siblings[:i])) if r is not None), 0.0)
-            if r1 is None:
-                r1 = next((r for r in (_outer_radius(p) for p in siblings[i + 1:]) if r is not None), r0)
+            from sdps.errors import FileFormatError
+
+            raise FileFormatError(f"{where}: an automatic radius with no neighbour to take it from")
         shape = text(el, "shape", "conical")
         if shape != "conical":
             self.out.notes.append(f"{where}: transition shape {shape!r} flown as a conical transition")
@@ -451,17 +467,10 @@ class Converter:
             comp["cross_section"] = cs
         cant = float(number(el, "cant", 0.0, where) or 0.0)
         fillet = float(number(el, "filletradius", 0.0, where) or 0.0)
-        caps = _caps()
         if cant:
-            if caps.fin_cant:
-                comp["cant_deg"] = cant
-            else:
-                self.out.notes.append(f"{where}: fin cant {cant:g} deg not flown (no roll forcing yet)")
+            comp["cant_deg"] = cant
         if fillet:
-            if caps.fin_fillet:
-                comp["fillet_radius_m"] = fillet
-            else:
-                self.out.notes.append(f"{where}: root fillet radius {fillet:g} m left out (its mass)")
+            comp["fillet_radius_m"] = fillet
         comp.update(_fill(el, where, override))
         comp.update(_finish(el))
         return comp
@@ -477,33 +486,21 @@ class Converter:
     def _ellipticalfinset(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
         comp = self._fin_common(node, override)
-        if _caps().elliptical_fins:
-            comp.update({"shape": "elliptical_fins", "root_chord_m": required(el, "rootchord", where),
-                         "span_m": required(el, "height", where)})
-        else:
-            # The trapezoid of equal area and span with the ellipse's 0.5 tip-to-root chord ratio is not
-            # equal in CP; flown as a trapezoid with tip chord = root chord * pi/4 (equal area) and a note.
-            root, span = required(el, "rootchord", where), required(el, "height", where)
-            comp.update({"shape": "trapezoidal_fins", "root_chord_m": root, "tip_chord_m": root * (math.pi / 2 - 1),
-                         "span_m": span, "sweep_m": root * (1 - (math.pi / 2 - 1)) / 2})
-            self.out.notes.append(f"{where}: elliptical fins flown as the trapezoid of equal area and span")
+        comp.update({"shape": "elliptical_fins", "root_chord_m": required(el, "rootchord", where),
+                     "span_m": required(el, "height", where)})
         self.add(node, comp)
 
     def _freeformfinset(self, node: Placed, override: float | None) -> None:
-        el, where = node.element, node.path
+        el = node.element
+        # OpenRocket's points run from the root leading edge [0, 0] round the outline to the root
+        # trailing edge; x aft, y outward: the free-form fins' points_m as they are.
         points = [[float(p.get("x", "0")), float(p.get("y", "0"))] for p in el.iter("point")]
         comp = self._fin_common(node, override)
-        if _caps().freeform_fins:
-            comp.update({"shape": "freeform_fins", "points_m": points})
-            self.add(node, comp)
-            return
-        self.out.notes.append(f"{where}: free-form fins are not flown by sdps yet (left out)")
+        comp.update({"shape": "freeform_fins", "points_m": points})
+        self.add(node, comp)
 
     def _tubefinset(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
-        if not _caps().tube_fins:
-            self.out.notes.append(f"{where}: tube fins are not flown by sdps yet (left out)")
-            return
         body_r = _outer_radius(node.parent) or 0.0
         n = int(float(text(el, "fincount", "6") or 6))
         r = radius(el, "radius", where)
@@ -528,51 +525,30 @@ class Converter:
         t = float(number(el, "thickness", 0.0, where) or 0.0)
         body_r = _outer_radius(node.parent) or 0.0
         phi = float(number(el, "radialdirection", number(el, "angleoffset", 0.0, where), where) or 0.0)
-        count = int(float(text(el, "instancecount", "1") or 1))
-        if _caps().launch_lug:
-            comp = {"name": node.name, "shape": "launch_lug", "position_m": node.x_m, "length_m": node.length_m,
-                    "outer_diameter_m": 2 * r, "inner_diameter_m": 2 * max(r - t, 0.0),
-                    "radial_direction_deg": phi, **_fill(el, where, override), **_finish(el)}
-            self._instances(node, comp)
-            return
-        mass = override if override is not None else (
-            math.pi * (r * r - max(r - t, 0.0) ** 2) * node.length_m * (material_density(el) or (0, 0.0, ""))[1])
-        dy = (body_r + r) * math.cos(math.radians(phi))
-        dz = (body_r + r) * math.sin(math.radians(phi))
-        for i in range(max(count, 1)):
-            self.add(node, {"name": node.name, "shape": "point_mass", "position_m": node.x_m + node.length_m / 2,
-                            "offset_y_m": dy, "offset_z_m": dz, "mass_kg": max(mass, 1e-12)},
-                     "its mass only: sdps has no launch-lug drag yet")
-        self.out.notes.append(f"{where}: launch lug flown as a point mass (no lug drag yet)")
+        comp = {"name": node.name, "shape": "launch_lug", "position_m": node.x_m, "length_m": node.length_m,
+                "outer_diameter_m": 2 * r, "inner_diameter_m": 2 * max(r - t, 0.0), "body_diameter_m": 2 * body_r,
+                "radial_direction_deg": phi, **_fill(el, where, override), **_finish(el)}
+        self._instances(node, comp)
 
     def _railbutton(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
         d_out = required(el, "outerdiameter", where)
-        d_in = float(number(el, "innerdiameter", 0.0, where) or 0.0)
-        height = float(number(el, "height", 0.0, where) or 0.0)
-        base = float(number(el, "baseheight", 0.0, where) or 0.0)
-        flange = float(number(el, "flangeheight", 0.0, where) or 0.0)
-        phi = float(number(el, "angleoffset", 0.0, where) or 0.0)
+        body_r = _outer_radius(node.parent) or 0.0
+        comp = {"name": node.name, "shape": "rail_button", "outer_diameter_m": d_out,
+                "inner_diameter_m": float(number(el, "innerdiameter", 0.0, where) or 0.0),
+                "height_m": float(number(el, "height", 0.0, where) or 0.0),
+                "base_height_m": float(number(el, "baseheight", 0.0, where) or 0.0),
+                "flange_height_m": float(number(el, "flangeheight", 0.0, where) or 0.0),
+                "body_diameter_m": 2 * body_r,
+                "radial_direction_deg": float(number(el, "angleoffset", 0.0, where) or 0.0),
+                **_fill(el, where, override)}
         count = int(float(text(el, "instancecount", "1") or 1))
         sep = float(number(el, "instanceseparation", 0.0, where) or 0.0)
-        if _caps().rail_button:
-            comp = {"name": node.name, "shape": "rail_button", "position_m": node.x_m, "outer_diameter_m": d_out,
-                    "inner_diameter_m": d_in, "height_m": height, "base_height_m": base,
-                    "flange_height_m": flange, "radial_direction_deg": phi, **_fill(el, where, override),
-                    **_finish(el)}
-            for i in range(max(count, 1)):
-                c = dict(comp, position_m=node.x_m + i * sep, name=f"{node.name} {i + 1}" if count > 1 else node.name)
-                self.add(node, c)
-            return
-        # OpenRocket's button volume (RailButton.getComponentVolume): base and flange discs of the
-        # outer diameter, the neck of the inner diameter between them.
-        volume = math.pi / 4 * (d_out ** 2 * (base + flange) + d_in ** 2 * max(height - base - flange, 0.0))
-        mass = override if override is not None else volume * (material_density(el) or (0, 0.0, ""))[1]
         for i in range(max(count, 1)):
-            self.add(node, {"name": f"{node.name} {i + 1}" if count > 1 else node.name, "shape": "point_mass",
-                            "position_m": node.x_m + i * sep + d_out / 2, "mass_kg": max(mass, 1e-12)},
-                     "its mass only: sdps has no rail-button drag yet")
-        self.out.notes.append(f"{where}: rail buttons flown as point masses (no button drag yet)")
+            # OpenRocket places a button by its fore edge; the component's station is its axis.
+            axis = node.x_m + i * sep + d_out / 2
+            name = f"{node.name} {i + 1}" if count > 1 else node.name
+            self.add(node, {**comp, "name": name, "position_m": axis})
 
     def _stage(self, node: Placed, override: float | None) -> None:
         pass
@@ -584,21 +560,5 @@ class Converter:
     _parallelstage = _podset
 
 
-@dataclass
-class Capabilities:
-    """Which of the newer component kinds and keys the sdps core accepts (from its case schema)."""
-
-    elliptical_fins: bool
-    freeform_fins: bool
-    tube_fins: bool
-    launch_lug: bool
-    rail_button: bool
-    fin_cant: bool
-    fin_fillet: bool
-    cd_override: bool
-
-
-def _caps() -> Capabilities:
-    from sdps.openrocket import capabilities
-
-    return capabilities()
+#: Components the air does not see (no drag override applies to them).
+_NOT_OUTER = {"point_mass", "parachute", "bulkhead", "fuel_grain", "oxidizer_tank", "plate"}

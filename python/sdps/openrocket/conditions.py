@@ -64,6 +64,9 @@ def select_simulation(root: ET.Element, which: int | str | None, notes: list[str
 
 def launch_and_environment(sim: Simulation | None, notes: list[str]) -> dict:
     c = sim.conditions if sim is not None else ET.Element("conditions")
+    for ext in (sim.element.iter("extension") if sim is not None else []):
+        kind = ext.get("extensionid") or ext.get("class") or (ext.text or "").strip() or "extension"
+        notes.append(f"OpenRocket simulation extension {kind!r} is not run by sdps (the flight is without it)")
 
     def num(tag: str, default: float) -> float:
         v = number(c, tag, default)

@@ -158,9 +158,18 @@ def _children(node: Placed, el: ET.Element, stage: int) -> None:
             previous_aft = placed.aft_m
 
 
+def is_auto(el: ET.Element, tag: str) -> bool:
+    """True when OpenRocket sizes the dimension automatically (``auto`` or ``auto <cached value>``)."""
+    return (el.findtext(tag) or "").strip().startswith("auto")
+
+
 def radius(el: ET.Element, tag: str, where: str, auto: float | None = None) -> float | None:
-    """A radius, with ``auto`` resolved to the given value (None when it cannot be)."""
+    """A radius; an automatic one is ``auto`` when that can be resolved, because OpenRocket recomputes
+    it from the neighbours on loading and the value cached after the word can be stale (a body tube
+    of dual-parachute-deployment.ork stores ``auto 0.025`` beside a 0.0283 m nose). None when unknown."""
     v = number(el, tag, None, where)
+    if is_auto(el, tag) and auto is not None:
+        return auto
     if v is AUTO or v is None:
         return auto
     return v
