@@ -43,19 +43,21 @@ def test_sdps_aero_writes_table_and_plots(written):
         assert (out / name).stat().st_size > 1000, name
     assert "static margin" in res.stdout
     header = [l for l in (out / "aero_table.csv").read_text().splitlines() if not l.startswith("#")][0]
-    assert header == "mach,alpha_deg,ca_power_off,ca_power_on,cn,cp_station_m,clp,cmq,cnr"
+    assert header == ("mach,alpha_deg,ca_power_off,ca_power_on,cn,cn_alpha_per_rad,cp_station_m,clp,cmq,cnr,"
+                      "cn_q,cy_r,cl_forcing")
 
 
 def test_written_table_flies_like_the_geometry(written, tmp_path):
     # The flight with the geometry uses the estimate; the same table read back from CSV
-    # (written exactly) must give the same flight.
+    # (written exactly), with the damping reference the table states, must give the same flight.
     out, _ = written
     import tomllib
 
     geometry = tomllib.loads(EXAMPLE.read_text())["aerodynamics"]["geometry"]
     est = sdps.simulate(case_dict(tmp_path, geometry=geometry, estimate_altitude_m=5000.0), record=False)
-    tab = sdps.simulate(sdps.load_case(case_dict(tmp_path, table=str(out / "aero_table.csv")), base_dir=tmp_path),
-                        record=False)
+    reference = sdps.aero.estimate(EXAMPLE).damping_reference_m
+    tab = sdps.simulate(sdps.load_case(case_dict(tmp_path, table=str(out / "aero_table.csv"),
+                                                 damping_reference_m=reference), base_dir=tmp_path), record=False)
     assert est.summary["max_mach"] == pytest.approx(tab.summary["max_mach"], rel=1e-12)
     assert est.summary["time_outside_aero_table_s"] == 0.0
 
@@ -123,13 +125,13 @@ def _comparison():
 
 @pytest.mark.skipif(not SHARED.exists(), reason="../shared/validation/openrocket is absent")
 def test_estimator_against_openrocket():
-    # Bands (justified in docs/validation/aerodynamics-openrocket.md): OpenRocket uses the same
-    # Barrowman/Niskanen build-up, so the mean CP and stability margin must agree within 0.2
-    # calibres (measured <= 0.10); the mean drag differs by what we do not model (launch lugs:
-    # -4.7 % on the simple rocket) and must stay within 8 % per design.
+    # The bar of the aerodynamics issue, on the imported designs as `sdps run DESIGN.ork` flies them:
+    # mean CD within 5 % and mean CP (and static margin, with OpenRocket's CG) within 0.1 calibre of
+    # OpenRocket's stored values, per design. Both codes use the Barrowman/Niskanen build-up; measured
+    # within 1.6 % and 0.04 cal (docs/validation/aerodynamics-openrocket.md explains the rest).
     mod = _comparison()
     for r in mod.run_all():
         s = r["summary"]
-        assert abs(s["cp_mean_cal"]) < 0.2, (r["design"], s)
-        assert abs(s["margin_mean_cal"]) < 0.2, (r["design"], s)
-        assert abs(s["cd_mean_pct"]) < 8.0, (r["design"], s)
+        assert abs(s["cp_mean_cal"]) < 0.1, (r["design"], s)
+        assert abs(s["margin_mean_cal"]) < 0.1, (r["design"], s)
+        assert abs(s["cd_mean_pct"]) < 5.0, (r["design"], s)

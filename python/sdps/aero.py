@@ -29,6 +29,9 @@ class Estimate:
     points: pd.DataFrame
     notes: list
     components: pd.DataFrame
+    #: The station the table's rate derivatives (cmq, cnr, cn_q, cy_r) are about: the dry CG, m aft of
+    #: the nose tip. A case flying the written table gives it as ``[aerodynamics] damping_reference_m``.
+    damping_reference_m: float = float("nan")
 
     def shares(self, mach: float) -> pd.DataFrame:
         """Each component's CD and CN_alpha at the tabulated Mach number nearest ``mach``, with its
@@ -52,7 +55,7 @@ def estimate(case: CaseLike) -> Estimate:
     """Estimates the aerodynamics of a case from its components (or its ``[aerodynamics.geometry]``)."""
     raw = _core.estimate_aero(load_case(case))
     return Estimate(raw["table_csv"], pd.DataFrame({k: v for k, v in raw["points"].items()}), list(raw["notes"]),
-                    pd.DataFrame({k: v for k, v in raw["components"].items()}))
+                    pd.DataFrame({k: v for k, v in raw["components"].items()}), float(raw["damping_reference_m"]))
 
 
 def estimate_geometry(geometry: dict, reference_area_m2: float, reference_diameter_m: float,

@@ -428,3 +428,28 @@ fn high_alpha_is_continuous_for_every_fin_type() {
         }
     }
 }
+
+/// The fin-fin interference of N09 eq. 3.54 counts the fins around the body
+/// at one station: two 3-fin sets at the same station are a 6-fin set (factor
+/// 0.913 on each), while a 2-fin canard set far forward leaves a 3-fin tail at
+/// factor 1 (it counted all five fins, 0.948, before). 1e-12: the same
+/// Diederich slope scaled by the eq. 3.54 factors.
+#[test]
+fn fin_interference_counts_the_fins_at_one_station() {
+    let tail =
+        |count| FinSetGeometry::trapezoidal(count, 0.05, 0.03, 0.03, 0.02, 0.002, LENGTH - 0.05, FinProfile::Square);
+    let canards = FinSetGeometry::trapezoidal(2, 0.02, 0.01, 0.01, 0.005, 0.001, 0.12, FinProfile::Square);
+    let m = 0.3;
+    let alone = point(&rocket(vec![tail(3)], vec![]), m).cn_alpha_fins_per_rad;
+    let six = point(&rocket(vec![tail(6)], vec![]), m).cn_alpha_fins_per_rad;
+    let two_threes = point(&rocket(vec![tail(3), tail(3)], vec![]), m).cn_alpha_fins_per_rad;
+    assert!(
+        rel(six, 2.0 * alone * 0.913) < 1e-12,
+        "{six} vs {}",
+        2.0 * alone * 0.913
+    );
+    assert!(rel(two_threes, six) < 1e-12);
+    let with_canards = point(&rocket(vec![tail(3), canards.clone()], vec![]), m);
+    let canards_alone = point(&rocket(vec![canards], vec![]), m).cn_alpha_fins_per_rad;
+    assert!(rel(with_canards.cn_alpha_fins_per_rad, alone + canards_alone) < 1e-12);
+}

@@ -516,12 +516,14 @@ fn points_dict<'py>(py: Python<'py>, points: &[MachPoint]) -> PyResult<Bound<'py
     Ok(d)
 }
 
-/// The aerodynamics estimated from a case's `[aerodynamics.geometry]`: a dict with
-/// `table_csv` (the table in the sdps format), `points` (per-Mach arrays at zero
-/// incidence) and `notes`.
+/// The aerodynamics estimated from a case's components (or `[aerodynamics.geometry]`):
+/// a dict with `table_csv` (the table in the sdps format), `points` (per-Mach arrays at
+/// zero incidence), `components` (each component's share), `damping_reference_m` (the
+/// station the table's rate derivatives are about) and `notes`.
 #[pyfunction]
 fn estimate_aero<'py>(py: Python<'py>, case: &PyCase) -> PyResult<Bound<'py, PyDict>> {
     let est = build::estimated_aerodynamics(&case.inner).map_err(to_py_err)?;
+    let reference_m = build::dry_cg_station_m(&case.inner).map_err(to_py_err)?;
     let d = PyDict::new(py);
     let comments = vec![
         format!(
@@ -530,14 +532,19 @@ fn estimate_aero<'py>(py: Python<'py>, case: &PyCase) -> PyResult<Bound<'py, PyD
         ),
         "Barrowman / Niskanen (2009) component build-up; see docs/models/aerodynamics.md".to_string(),
         format!(
-            "reference area {} m^2; rate derivatives about the dry CG (moved to the current CG in flight); Reynolds number at {} m",
+            "reference area {} m^2; Reynolds number at {} m",
             build::reference_area_m2(&case.inner),
             case.inner.aerodynamics.estimate_altitude_m
+        ),
+        format!(
+            "cmq, cnr, cn_q, cy_r about the dry CG at {reference_m} m: fly this table with \
+             [aerodynamics] damping_reference_m = {reference_m}"
         ),
     ];
     d.set_item("table_csv", est.table.to_csv_string(&comments))?;
     d.set_item("points", points_dict(py, &est.points)?)?;
     d.set_item("components", shares_dict(py, &est.points)?)?;
+    d.set_item("damping_reference_m", reference_m)?;
     d.set_item("notes", est.table.notes.clone())?;
     Ok(d)
 }

@@ -53,5 +53,7 @@ def main(args: argparse.Namespace) -> int:
         if len(boost):
             print(f"static margin from rail exit to apogee: {boost.min():.2f} .. {boost.max():.2f} cal")
         warn_outside_table(flight.summary)
+    print(f"\nto fly {table} in a case: [aerodynamics] table = \"{table.name}\", "
+          f"damping_reference_m = {est.damping_reference_m:.6g} (its rate derivatives are about the dry CG)")
     print("wrote " + ", ".join(str(x) for x in paths))
     return 0

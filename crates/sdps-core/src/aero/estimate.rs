@@ -273,15 +273,32 @@ impl Prepared {
             let xc = s.x0 + l * (s.r0 + 2.0 * s.r1) / (3.0 * (s.r0 + s.r1).max(1e-300));
             plan_moment += l * (s.r0 + s.r1) * xc;
         }
-        let total_fins: u32 = g.fins.iter().map(|f| f.count).sum();
+        let outlines: Vec<_> = g
+            .fins
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                f.outline(&format!("aerodynamics.geometry.fins[{i}]"))
+                    .expect("a validated geometry")
+            })
+            .collect();
+        // The fin-fin interference (N09 eq. 3.54) counts the fins around the body at the
+        // same station: the sets whose roots overlap this one's (the fins of one can split
+        // over several sets, as OpenRocket's single-fin sets); canards far forward do not.
+        let span = |i: usize| (g.fins[i].position_m, g.fins[i].position_m + outlines[i].root_chord_m());
         let mut fins = Vec::new();
         for (i, f) in g.fins.iter().enumerate() {
-            let outline = f
-                .outline(&format!("aerodynamics.geometry.fins[{i}]"))
-                .expect("a validated geometry");
-            let rt = g.radius_at_m(f.position_m + outline.root_chord_m() / 2.0);
+            let (a0, a1) = span(i);
+            let fins_around: u32 = (0..g.fins.len())
+                .filter(|&j| {
+                    let (b0, b1) = span(j);
+                    b0 < a1 && a0 < b1
+                })
+                .map(|j| g.fins[j].count)
+                .sum();
+            let rt = g.radius_at_m(f.position_m + outlines[i].root_chord_m() / 2.0);
             let o = owner(f.name.as_ref(), format!("fins[{i}]"), f.cd_override);
-            fins.push(PlanarFins::new(f, &outline, rt, total_fins, g.roughness_m, o));
+            fins.push(PlanarFins::new(f, &outlines[i], rt, fins_around, g.roughness_m, o));
         }
         let mut tube_fins = Vec::new();
         for (i, t) in g.tube_fins.iter().enumerate() {

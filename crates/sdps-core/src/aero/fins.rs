@@ -69,8 +69,8 @@ pub(crate) struct PlanarFins {
 
 impl PlanarFins {
     /// `outline` is the set's checked planform, `r_t` the body radius at the
-    /// root mid-chord, `total_fins` the number of fins of every planar set
-    /// (for the fin-fin interference).
+    /// root mid-chord, `total_fins` the number of fins around the body at this
+    /// set's station (this set's and those overlapping it, for the fin-fin interference).
     pub fn new(
         g: &FinSetGeometry,
         outline: &FinPlanform,
