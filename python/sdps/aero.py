@@ -69,7 +69,8 @@ def estimate_geometry(geometry: dict, reference_area_m2: float, reference_diamet
 
 
 def plot(est: Estimate, outdir: str | os.PathLike, flight=None) -> list[Path]:
-    """Writes aero_cd.png, aero_cn_alpha.png, aero_cp.png (against Mach), aero_alpha.png (CN, CA and
+    """Writes aero_cd.png, aero_cn_alpha.png, aero_cp.png, aero_rates.png (Cmq, CN_q, Clp and the roll
+    forcing; all against Mach), aero_alpha.png (CN, CA and
     CP against the angle of attack at several Mach numbers) and, given a flight,
     static_margin.png (static margin in calibres from rail exit to apogee)."""
     import matplotlib
@@ -114,6 +115,22 @@ def plot(est: Estimate, outdir: str | os.PathLike, flight=None) -> list[Path]:
     ax.set_ylabel("CP, m aft of the nose tip")
     ax.grid(True, alpha=0.3)
     save(fig, "aero_cp.png")
+
+    # The rate derivatives and the roll forcing against Mach (about the dry CG; the flight moves
+    # cmq and cn_q to the current CG).
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for col, label in (("cmq", "Cmq"), ("cn_q", "CN_q"), ("clp", "Clp")):
+        if col in p:
+            axes[0].plot(p["mach"], p[col], label=label)
+    axes[0].set_ylabel("per unit rate x d / 2V")
+    if "cl_forcing" in p:
+        axes[1].plot(p["mach"], p["cl_forcing"])
+    axes[1].set_ylabel("roll forcing Cl_f (fin cant)")
+    for ax in axes:
+        ax.set_xlabel("Mach")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend()
+    save(fig, "aero_rates.png")
 
     # Against the angle of attack (0-180 deg, the table the flight reads) at a few Mach numbers.
     import io

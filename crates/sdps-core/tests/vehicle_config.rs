@@ -590,3 +590,36 @@ fn a_massless_component_adds_no_mass() {
     let e = err(&format!("{BODY}{}", hack.replace("mass_kg = 0.0", "mass_kg = -1.0")));
     assert!(e.starts_with("vehicle.components.flare.mass_kg = -1"), "{e}");
 }
+
+/// OpenRocket's Haack series with its parameter C: C = 0 is the von Karman
+/// nose and C = 1/3 the LV-Haack, bit for bit (the same profile); C outside
+/// 0..1/3 is a one-line error naming the key.
+#[test]
+fn haack_nose_spans_von_karman_to_lv_haack() {
+    let nose = |shape: &str, c: &str| {
+        format!(
+            "\n[[vehicle.components]]\nname = \"nose\"\nshape = \"{shape}\"\nlength_m = 0.6\nouter_diameter_m = 0.2\n\
+             wall_m = 0.003\nmaterial = \"fiberglass\"\n{c}"
+        )
+    };
+    let mass = |text: String| {
+        vehicle_parts(&case(&text).unwrap())
+            .unwrap()
+            .unwrap()
+            .fixed_mass_properties()
+            .unwrap()
+    };
+    let vk = mass(format!("{}{BODY}", nose("von_karman", "")));
+    let lv = mass(format!("{}{BODY}", nose("lv_haack", "")));
+    assert_eq!(mass(format!("{}{BODY}", nose("haack", ""))), vk);
+    assert_eq!(mass(format!("{}{BODY}", nose("haack", "shape_parameter = 0.0\n"))), vk);
+    assert_eq!(
+        mass(format!(
+            "{}{BODY}",
+            nose("haack", &format!("shape_parameter = {}\n", 1.0 / 3.0))
+        )),
+        lv
+    );
+    let e = err(&format!("{}{BODY}", nose("haack", "shape_parameter = 0.5\n")));
+    assert!(e.starts_with("vehicle.components.nose.shape_parameter = 0.5"), "{e}");
+}

@@ -225,14 +225,8 @@ class Converter:
             if param is not None:
                 comp["shape_parameter"] = param
         elif shape == "haack":
-            c = 0.0 if param is None else param
-            if abs(c) < 1e-9:
-                comp["shape"] = "von_karman"
-            elif abs(c - 1 / 3) < 1e-6:
-                comp["shape"] = "lv_haack"
-            else:
-                comp["shape"] = "von_karman"
-                self.out.notes.append(f"{where}: Haack series C = {c:g} flown as von Karman (C = 0)")
+            comp["shape"] = "haack"
+            comp["shape_parameter"] = 0.0 if param is None else param
         else:
             comp["shape"] = "tangent_ogive"
             self.out.notes.append(f"{where}: nose shape {shape!r} flown as a tangent ogive")

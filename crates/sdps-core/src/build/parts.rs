@@ -351,6 +351,12 @@ fn nose_profile(r: &Reader) -> SdpsResult<NoseProfile> {
         ComponentShape::Elliptical => NoseProfile::Elliptical,
         ComponentShape::VonKarman => NoseProfile::VON_KARMAN,
         ComponentShape::LvHaack => NoseProfile::LV_HAACK,
+        ComponentShape::Haack => {
+            // OpenRocket offers C from 0 to 1/3; beyond it the profile bulges past the base radius.
+            let c = c.shape_parameter.unwrap_or(0.0);
+            crate::error::require_in_range(&r.key("shape_parameter"), c, 0.0, 1.0 / 3.0, "")?;
+            NoseProfile::Haack { c }
+        }
         ComponentShape::Parabolic => {
             let k = c.shape_parameter.unwrap_or(1.0);
             crate::error::require_in_range(&r.key("shape_parameter"), k, 0.0, 1.0, "")?;

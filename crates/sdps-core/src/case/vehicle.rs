@@ -38,6 +38,9 @@ pub enum ComponentShape {
     PowerSeries,
     VonKarman,
     LvHaack,
+    /// Haack series; `shape_parameter` = C from 0 (von Karman, the default) to 1/3 (LV-Haack),
+    /// as OpenRocket's "Haack series" nose.
+    Haack,
     /// A hollow cylinder: body tube, coupler, motor case, centring ring
     /// (length_m, outer_diameter_m and wall_m or inner_diameter_m).
     Tube,
@@ -86,6 +89,7 @@ impl ComponentShape {
             ComponentShape::PowerSeries => "power_series",
             ComponentShape::VonKarman => "von_karman",
             ComponentShape::LvHaack => "lv_haack",
+            ComponentShape::Haack => "haack",
             ComponentShape::Tube => "tube",
             ComponentShape::Bulkhead => "bulkhead",
             ComponentShape::Transition => "transition",
@@ -114,6 +118,7 @@ impl ComponentShape {
                 | ComponentShape::PowerSeries
                 | ComponentShape::VonKarman
                 | ComponentShape::LvHaack
+                | ComponentShape::Haack
         )
     }
 
@@ -149,7 +154,7 @@ impl ComponentShape {
             }};
         }
         match self {
-            ComponentShape::Parabolic | ComponentShape::PowerSeries => {
+            ComponentShape::Parabolic | ComponentShape::PowerSeries | ComponentShape::Haack => {
                 with_fill!(
                     "length_m",
                     "outer_diameter_m",
@@ -321,7 +326,7 @@ pub struct ComponentConfig {
     pub fore_diameter_m: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub aft_diameter_m: Option<f64>,
-    /// Parabolic K or power-series n.
+    /// Parabolic K, power-series n or Haack C.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape_parameter: Option<f64>,
     /// A material name (see `[vehicle.materials]`).
