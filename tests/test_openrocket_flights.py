@@ -51,8 +51,10 @@ def test_simple_model_rocket_apogee_within_two_percent():
 
 def test_base_drag_hack_apogee_known_gap():
     # base-drag-hack-short-wide adds base drag with a flared transition whose drag is overridden
-    # to 0. sdps flies it 2-8 % higher than OpenRocket (drag about 19 % low at Mach 0.27): how
-    # OpenRocket's override CD treats the transition's friction and base drag is not settled here
+    # to 0. sdps flies it 1-7 % higher than OpenRocket (drag about 15 % low at Mach 0.27), with
+    # OpenRocket's override semantics (BarrowmanCalculator: the component's friction, pressure and base
+    # drag replaced, the step before it charged upstream, the fineness ratio without it); the rest of
+    # the gap is not found yet
     # (docs/validation/openrocket-flights.md). The 2 % bar is not met; this holds the gap
     # where it is, so that a change that widens it is seen.
     for i, d in enumerate(apogee_deviations("base-drag-hack-short-wide"), start=1):

@@ -201,12 +201,20 @@ fn an_override_replaces_exactly_its_components_drag() {
         set(&mut g, 0.123);
         for (p, q) in base.iter().zip(points(&g)) {
             let share = |p: &MachPoint, n: &str| p.components.iter().find(|c| c.name == n).unwrap().cd_power_off;
-            let want = p.drag.power_off() - share(p, name) + 0.123;
-            assert!((q.drag.power_off() - want).abs() < 1e-12, "{name} at Mach {}", p.mach);
+            // Overriding a body piece (the nose, a section) also leaves it out of the fineness
+            // ratio of the body-friction factor 1 + 1/(2 f_B), as OpenRocket's BarrowmanCalculator
+            // does: the other body pieces' friction then moves; fins, tubes and lugs never do.
+            let body_piece = |n: &str| n == "nose" || n.starts_with("body");
+            if !body_piece(name) {
+                let want = p.drag.power_off() - share(p, name) + 0.123;
+                assert!((q.drag.power_off() - want).abs() < 1e-12, "{name} at Mach {}", p.mach);
+            }
+            let sum: f64 = q.components.iter().map(|c| c.cd_power_off).sum();
+            assert!((q.drag.power_off() - sum).abs() < 1e-12);
             assert_eq!(share(&q, name), 0.123);
             assert_eq!(q.drag.overridden, 0.123);
             for c in &p.components {
-                if c.name != name {
+                if c.name != name && !(body_piece(name) && body_piece(&c.name)) {
                     assert!((share(&q, &c.name) - c.cd_power_off).abs() < 1e-15, "{} moved", c.name);
                 }
             }

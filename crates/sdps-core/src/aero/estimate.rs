@@ -167,7 +167,8 @@ struct Prepared {
     segment_owner: Vec<usize>,
     owners: Vec<Owner>,
     length: f64,
-    d_max: f64,
+    /// Length over diameter of the drag-computed body (see `Prepared::new`).
+    fineness: f64,
     lifts: Vec<BodyLift>,
     /// Body planform area and its centroid (body-lift term).
     plan_area: f64,
@@ -317,9 +318,29 @@ impl Prepared {
             buttons.push(Button::new(b, o));
         }
         let last = segments.last().expect("a nose");
+        // The fineness ratio of the body-friction correction (N09 eq. 3.85) spans the body
+        // pieces whose drag is computed: as OpenRocket's BarrowmanCalculator, the extent and the
+        // largest radius of the pieces without a CD override (a drag-overridden tail flare does
+        // not make the body more slender).
+        let overridden =
+            std::iter::once(g.nose.cd_override.is_some()).chain(g.body.iter().map(|b| b.cd_override.is_some()));
+        let kept: Vec<&Segment> = segments
+            .iter()
+            .zip(overridden)
+            .filter(|(_, o)| !o)
+            .map(|(s, _)| s)
+            .collect();
+        let (fineness_length, fineness_diameter) = if kept.is_empty() {
+            (length, g.max_diameter_m())
+        } else {
+            (
+                kept.iter().map(|s| s.x1).fold(f64::MIN, f64::max) - kept.iter().map(|s| s.x0).fold(f64::MAX, f64::min),
+                2.0 * kept.iter().map(|s| s.r0.max(s.r1)).fold(0.0, f64::max),
+            )
+        };
         Prepared {
             length,
-            d_max: g.max_diameter_m(),
+            fineness: fineness_length / fineness_diameter,
             lifts,
             plan_area,
             plan_x: plan_moment / plan_area,
@@ -404,7 +425,7 @@ impl Prepared {
         };
         let mf = m.max(MIN_FRICTION_MACH);
         let re = mf * speed_of_sound * self.length / kinematic_viscosity;
-        let fineness = self.length / self.d_max;
+        let fineness = self.fineness;
         let cf = |k: f64| skin_friction(re, mf, k, self.length);
         // N09 eq. 3.85: body wetted area with (1 + 1/(2 f_B)), fins with (1 + 2 t / MAC),
         // each surface with the friction coefficient of its own roughness (N09
