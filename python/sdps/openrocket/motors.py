@@ -7,8 +7,9 @@ propellant_mass_kg, burn_time_s, cg_x_m ...``). An OpenRocket design names its
 motor by manufacturer, designation and a ``digest`` of the curve; the digest
 finds the exact curve, the designation any curve of that name.
 
-Where the folder is: ``$SDPS_MOTOR_DIR``, else ``data/motors`` of the project,
-else ``../shared/motors`` beside the project.
+Where the folders are: ``$SDPS_MOTOR_DIR`` (a team's own curves with an index in
+the same layout), then the database shipped with the package (``sdps/data/motors``:
+OpenRocket's bundled curves, 1,452 motors, with their own licence note).
 """
 
 from __future__ import annotations
@@ -21,8 +22,6 @@ from functools import lru_cache
 from pathlib import Path
 
 from sdps.errors import InputError
-
-_PROJECT = Path(__file__).resolve().parents[3]
 
 
 @dataclass(frozen=True)
@@ -37,6 +36,7 @@ class MotorEntry:
     total_mass_kg: float
     propellant_mass_kg: float
     burn_time_s: float
+    total_impulse_ns: float
     #: CG of the motor from its fore end, m.
     cg_x_m: float
 
@@ -46,7 +46,7 @@ def motor_dirs() -> list[Path]:
     out = []
     if os.environ.get("SDPS_MOTOR_DIR"):
         out.append(Path(os.environ["SDPS_MOTOR_DIR"]))
-    out += [_PROJECT / "data" / "motors", _PROJECT.parent / "shared" / "motors"]
+    out.append(Path(__file__).resolve().parent.parent / "data" / "motors")
     return [d for d in out if (d / "index.csv").is_file()]
 
 
@@ -66,6 +66,7 @@ def _index(folder: Path) -> tuple[MotorEntry, ...]:
                 digest=r.get("digest", ""), path=folder / r["file"], diameter_m=num("diameter_mm") / 1000,
                 length_m=num("length_mm") / 1000, total_mass_kg=num("total_mass_kg"),
                 propellant_mass_kg=num("propellant_mass_kg"), burn_time_s=num("burn_time_s"),
+                total_impulse_ns=num("total_impulse_ns"),
                 cg_x_m=num("cg_x_m", num("length_mm") / 2000)))
     return tuple(rows)
 
