@@ -66,11 +66,10 @@ def _fill(el, where: str, mass_override: float | None) -> dict:
         return {"mass_kg": mass_override}
     m = material_density(el)
     if m is None:
-        raise_missing = f"{where}: no <material> and no mass override"
         from sdps.errors import FileFormatError
 
-        raise FileFormatError(raise_missing)
-    kind, density, name = m
+        raise FileFormatError(f"{where}: no <material> and no mass override")
+    _, density, _ = m
     return {"density_kg_m3": density}
 
 
