@@ -290,3 +290,40 @@ def test_launch_mass_and_cg_match_openrocket(design, prefix, branch, sims):
         # mass in a way its documents do not give (open question, docs/openrocket-import.md).
         cg_tol = 0.009 if design == "dual-parachute-deployment" else 0.0025
         assert report["ignition"]["cg_station_m"] == pytest.approx(first["CG location"], abs=cg_tol), (design, i)
+
+
+def test_a_damaged_design_is_an_error_or_a_case_never_a_traceback(design, tmp_path):
+    # Real team files lack optional tags and carry odd values: every element of the synthetic design
+    # removed in turn, and every text value replaced by "12 mm?", must import or raise one SdpsError
+    # line naming what is wrong, never another exception (99 elements, 198 variants).
+    import xml.etree.ElementTree as ET
+
+    ork, eng = design
+    base = ET.fromstring(DESIGN)
+    paths: list[list[int]] = []
+
+    def walk(el, path):
+        for i, child in enumerate(list(el)):
+            paths.append(path + [i])
+            walk(child, path + [i])
+
+    walk(base, [])
+    for path in paths:
+        for mode in ("drop", "garble"):
+            root = ET.fromstring(DESIGN)
+            parent = root
+            for i in path[:-1]:
+                parent = list(parent)[i]
+            el = list(parent)[path[-1]]
+            if mode == "drop":
+                parent.remove(el)
+            elif len(el) == 0 and el.text:
+                el.text = "12 mm?"
+            else:
+                continue
+            damaged = tmp_path / "damaged.ork"
+            damaged.write_bytes(ET.tostring(root))
+            try:
+                import_ork(damaged, motor=eng)
+            except sdps.SdpsError as exc:
+                assert "\n" not in str(exc), (mode, el.tag, str(exc))

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 from sdps.openrocket.tree import AUTO, STACKED, Placed, is_auto, radius
 from sdps.openrocket.xmlvalues import Auto, Filled, flag, material_density, number, required, text
+from sdps.openrocket.xmlvalues import count as xml_count
 
 #: OpenRocket's finishes (``ExternalComponent.Finish``) as sdps finishes.
 FINISHES = {"rough": "rough", "unfinished": "unfinished", "normal": "regular_paint", "smooth": "smooth_paint",
@@ -382,7 +383,7 @@ class Converter:
     def _instances(self, node: Placed, comp: dict) -> None:
         """A component with ``instancecount`` copies ``instanceseparation`` apart."""
         el = node.element
-        count = int(float(text(el, "instancecount", "1") or 1))
+        count = xml_count(el, "instancecount", 1, node.path)
         sep = number(el, "instanceseparation", 0.0, node.path) or 0.0
         for i in range(max(count, 1)):
             c = dict(comp)
@@ -448,7 +449,7 @@ class Converter:
     def _fin_common(self, node: Placed, override: float | None) -> dict:
         el, where = node.element, node.path
         body_r = _outer_radius(node.parent) or 0.0
-        comp = {"name": node.name, "position_m": node.x_m, "count": int(float(text(el, "fincount", "3") or 3)),
+        comp = {"name": node.name, "position_m": node.x_m, "count": xml_count(el, "fincount", 3, where),
                 "thickness_m": required(el, "thickness", where), "body_diameter_m": 2 * body_r}
         rot = number(el, "rotation", None, where)
         if rot is None:
@@ -495,7 +496,7 @@ class Converter:
     def _tubefinset(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
         body_r = _outer_radius(node.parent) or 0.0
-        n = int(float(text(el, "fincount", "6") or 6))
+        n = xml_count(el, "fincount", 6, where)
         r = radius(el, "radius", where)
         if r is None:
             # OpenRocket's automatic tube-fin radius (TubeFinSet.getOuterRadius): the tubes touch
@@ -535,7 +536,7 @@ class Converter:
                 "body_diameter_m": 2 * body_r,
                 "radial_direction_deg": float(number(el, "angleoffset", 0.0, where) or 0.0),
                 **_fill(el, where, override)}
-        count = int(float(text(el, "instancecount", "1") or 1))
+        count = xml_count(el, "instancecount", 1, node.path)
         sep = float(number(el, "instanceseparation", 0.0, where) or 0.0)
         for i in range(max(count, 1)):
             # OpenRocket places a button by its fore edge; the component's station is its axis.

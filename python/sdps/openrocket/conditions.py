@@ -75,7 +75,7 @@ def launch_and_environment(sim: Simulation | None, notes: list[str]) -> dict:
     wind_speed = num("windaverage", 0.0)
     wind = c.find("wind[@model='average']")
     if wind is not None:
-        wind_speed = float(wind.findtext("speed") or wind_speed)
+        wind_speed = _num(wind, "speed", wind_speed)
     # OpenRocket's wind direction is where the wind comes from, in radians from north.
     wind_from_deg = math.degrees(num("winddirection", math.pi / 2)) % 360
     model = (text(c, "windmodeltype") or "Average").lower()
@@ -98,8 +98,8 @@ def launch_and_environment(sim: Simulation | None, notes: list[str]) -> dict:
     env["gravity"] = "normal"
     atm = c.find("atmosphere")
     if atm is not None and atm.get("model", "isa") != "isa":
-        t = float(atm.findtext("basetemperature") or 288.15)
-        p = float(atm.findtext("basepressure") or 101325.0)
+        t = _num(atm, "basetemperature", 288.15)
+        p = _num(atm, "basepressure", 101325.0)
         env["atmosphere"] = {"temperature_offset_k": t - 288.15, "sea_level_pressure_pa": p}
         notes.append(f"atmosphere: launch-site temperature {t:g} K and pressure {p:g} Pa taken as sea-level offsets")
     rod_angle = num("launchrodangle", 0.0)
@@ -122,6 +122,12 @@ def _motor_element(mount: ET.Element, config: str | None) -> ET.Element | None:
                 return m
         return None
     return motors[0] if motors else None
+
+
+def _num(el: ET.Element, tag: str, default: float) -> float:
+    """A number of a conditions or motor element (one-line error naming the tag when it is not one)."""
+    v = number(el, tag, default, el.tag)
+    return default if v is None or not isinstance(v, float) else v
 
 
 def _delay(motor: ET.Element | None) -> float:
@@ -174,8 +180,8 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
         event = None
         for ic in mm.findall("ignitionconfiguration"):
             if ic.get("configid") == m.get("configid"):
-                event = (ic.findtext("ignitionevent") or "automatic", float(ic.findtext("ignitiondelay") or 0))
-        event = event or (mm.findtext("ignitionevent") or "automatic", float(mm.findtext("ignitiondelay") or 0))
+                event = (ic.findtext("ignitionevent") or "automatic", _num(ic, "ignitiondelay", 0.0))
+        event = event or (mm.findtext("ignitionevent") or "automatic", _num(mm, "ignitiondelay", 0.0))
         if event[0] not in ("automatic", "launch"):
             notes.append(f"motor ignition {event[0]!r} flown as ignition at launch")
         ignition = event[1]

@@ -70,6 +70,14 @@ def required(el: ET.Element, tag: str, where: str) -> float:
     return value
 
 
+def count(el: ET.Element, tag: str, default: int, where: str = "") -> int:
+    """A whole number (a fin or instance count) of at least 1."""
+    value = number(el, tag, float(default), where)
+    if isinstance(value, Auto) or value is None or value < 1 or value != int(value):
+        raise FileFormatError(f"{where or el.tag}.{tag} = {el.findtext(tag)!r}: expected a whole number of at least 1")
+    return int(value)
+
+
 def flag(el: ET.Element, tag: str) -> bool:
     return (el.findtext(tag) or "").strip().lower() == "true"
 
