@@ -38,6 +38,11 @@ def summary_table(summary: dict, events: list | None = None) -> str:
         ("Case", s.get("name", "")),
         ("Rail exit", f"t = {_fmt(s.get('rail_exit_time_s'), 's', 2)}, speed {_fmt(s.get('rail_exit_speed_m_s'), 'm/s')}"
          if s.get("rail_exit_time_s") is not None else "-"),
+        # With rail guides (lugs, buttons): the forward guide leaves first, then the tip-off about the aft one.
+        ("Tip-off", f"forward guide free at t = {_fmt(s.get('fore_guide_exit_time_s'), 's', 2)}, "
+                    f"{_fmt(s.get('fore_guide_exit_speed_m_s'), 'm/s')}; {_fmt(s.get('tip_off_rate_deg_s'), 'deg/s', 2)}, "
+                    f"turned {_fmt(s.get('tip_off_attitude_change_deg'), 'deg', 3)} at rail exit")
+        if s.get("fore_guide_exit_time_s") is not None else None,
         ("Burnout", f"t = {_fmt(s.get('burnout_time_s'), 's', 2)}, {_fmt(s.get('burnout_altitude_agl_m'), 'm AGL', 0)}, "
                     f"{_fmt(s.get('burnout_speed_m_s'), 'm/s')}, Mach {_fmt(s.get('burnout_mach'), '', 2)}"
          if s.get("burnout_time_s") is not None else "-"),
