@@ -59,3 +59,19 @@ def test_motors_search_and_show():
     assert r.returncode == 0 and "total impulse 1033.83 N s" in r.stdout and "hardware 0.3382 kg" in r.stdout
     r = run("show", "Nobody X1")
     assert r.returncode == 2 and "no such motor" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_case_names_its_motor_by_designation_alone():
+    # The core finds the shipped database through SDPS_MOTOR_DB (set by the package on import): the
+    # flight with `designation` equals the flight with the same curve file given, exactly.
+    import sdps
+
+    base = {"name": "db", "launch": {"latitude_deg": 0, "longitude_deg": 0,
+                                     "rail": {"length_m": 3, "elevation_deg": 85}},
+            "vehicle": {"reference_diameter_m": 0.05,
+                        "mass": {"mass_kg": 1.5, "cg_station_m": 0.6, "inertia_kg_m2": [0.001, 0.1, 0.1]}},
+            "aerodynamics": {"cd": 0.5, "cn_alpha_per_rad": 10, "cp_station_m": 0.9, "cmq": -100, "cnr": -100}}
+    by_name = sdps.simulate({**base, "motor": {"kind": "curve", "designation": "AeroTech H128W"}}, record=False)
+    path = find_motor("AeroTech", "H128W").path
+    by_file = sdps.simulate({**base, "motor": {"kind": "curve", "file": str(path)}}, record=False)
+    assert by_name.summary["apogee_agl_m"] == by_file.summary["apogee_agl_m"] > 100

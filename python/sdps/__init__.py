@@ -6,7 +6,14 @@ face: the environment models (:mod:`sdps.env`), the command-line tool
 Every error it raises on purpose is an :class:`SdpsError` (see :mod:`sdps.errors`).
 """
 
-from sdps._core import __version__
+import os as _os
+from pathlib import Path as _Path
+
+# The motor database shipped with the package: the core finds `motor.designation` there
+# (after a team's own folder in $SDPS_MOTOR_DIR).
+_os.environ.setdefault("SDPS_MOTOR_DB", str(_Path(__file__).resolve().parent / "data" / "motors"))
+
+from sdps._core import __version__  # noqa: E402
 from sdps.errors import FileFormatError, InputError, SdpsError, SimulationError
 from sdps import aero, env, vehicle
 from sdps.flight import Case, Flight, case_schema, load_case, simulate

@@ -98,5 +98,6 @@ def show(args: argparse.Namespace) -> int:
     print(f"  loaded {e.total_mass_kg:.4f} kg, propellant {e.propellant_mass_kg:.4f} kg, "
           f"hardware {e.total_mass_kg - e.propellant_mass_kg:.4f} kg, CG {e.cg_x_m:.4f} m from the fore end")
     print(f"  curve file: {e.path}")
-    print(f"  in a case: [motor] kind = \"curve\", file = \"{e.path}\" (and the hardware as a component)")
+    print(f"  in a case: [motor] kind = \"curve\", designation = \"{e.path.stem}\" "
+          f"(and its {e.total_mass_kg - e.propellant_mass_kg:.4f} kg hardware as a component)")
     return 0

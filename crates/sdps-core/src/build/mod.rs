@@ -391,9 +391,14 @@ pub fn motor(case: &Case) -> SdpsResult<Option<Motor>> {
             propellant_mass_kg(case),
         )?,
         MotorKind::Curve => {
-            let path = case.resolve(m.file.as_deref().unwrap_or_default());
+            // No file: the designation names a motor of the database (its file holds only it).
+            let (path, from_database) = match (&m.file, &m.designation) {
+                (Some(file), _) => (case.resolve(file), false),
+                (None, Some(name)) => (crate::propulsion::database::find(name)?, true),
+                (None, None) => (case.resolve(""), false),
+            };
             let curves = crate::propulsion::curve::load_file(&path)?;
-            match &m.designation {
+            match m.designation.as_ref().filter(|_| !from_database) {
                 Some(name) => crate::propulsion::curve::select(&curves, name)
                     .map_err(|e| match e {
                         // The curve module names its own argument; the case's key is this one.

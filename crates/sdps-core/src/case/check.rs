@@ -353,9 +353,11 @@ impl Case {
                 }
             }
             MotorKind::Curve => {
-                if m.file.is_none() {
+                if m.file.is_none() && m.designation.is_none() {
                     return Err(SdpsError::Config(
-                        "motor.file: missing: kind = \"curve\" needs a thrust-curve file".into(),
+                        "motor.file: missing: kind = \"curve\" needs a thrust-curve file, or a motor.designation \
+                         from the motor database"
+                            .into(),
                     ));
                 }
             }

@@ -378,7 +378,8 @@ pub struct MotorConfig {
     /// Thrust-curve file.
     #[serde(default)]
     pub file: Option<String>,
-    /// Which motor of a file holding several (default: the first).
+    /// Which motor of a file holding several (default: the first); without a
+    /// `file`, a motor of the motor database ("AeroTech J570W", `sdps motors search`).
     #[serde(default)]
     pub designation: Option<String>,
     /// Propellant mass, kg (or give oxidizer and fuel separately).

@@ -11,10 +11,12 @@
 //! | [`combustion`] | NASA CEA tables (c*, gamma, M, T_c) vs O/F and chamber pressure |
 //! | [`nozzle`] | isentropic nozzle: exit Mach and pressure, thrust, separation flag |
 //! | [`curve`] | thrust-curve motors: `.eng`, `.rse`, CSV, constant thrust; `.eng`/`.rse` writers |
+//! | [`database`] | the motor database: a motor by its designation in folders with an `index.csv` |
 //! | [`hybrid`] | the coupled motor with integrated states and quasi-steady chamber pressure |
 
 pub mod combustion;
 pub mod curve;
+pub mod database;
 pub mod grain;
 pub mod hybrid;
 pub mod injector;
