@@ -456,15 +456,24 @@ fn check_inner(key: &str, inner: f64, outer: f64) -> SdpsResult<()> {
     }
 }
 
+/// A piece's optional surface keys: `{k}.roughness_m` (>= 0) and `{k}.cd_override`.
+fn check_surface(k: &str, roughness_m: Option<f64>, cd_override: Option<f64>) -> SdpsResult<()> {
+    if let Some(r) = roughness_m {
+        check_non_negative(&format!("{k}.roughness_m"), r)?;
+    }
+    if let Some(cd) = cd_override {
+        check_cd_override(&format!("{k}.cd_override"), cd)?;
+    }
+    Ok(())
+}
+
 impl AeroGeometry {
     /// Checks every dimension; `prefix` is the key path of the section.
     pub fn validate(&self, prefix: &str) -> SdpsResult<()> {
         let n = &self.nose;
         check_positive(&format!("{prefix}.nose.length_m"), n.length_m)?;
         check_positive(&format!("{prefix}.nose.diameter_m"), n.diameter_m)?;
-        if let Some(k) = n.roughness_m {
-            check_non_negative(&format!("{prefix}.nose.roughness_m"), k)?;
-        }
+        check_surface(&format!("{prefix}.nose"), n.roughness_m, n.cd_override)?;
         n.cone().validate(&format!("{prefix}.nose"))?;
         for (i, s) in self.body.iter().enumerate() {
             let k = format!("{prefix}.body[{i}]");
@@ -473,17 +482,7 @@ impl AeroGeometry {
             if let Some(d) = s.aft_diameter_m {
                 check_non_negative(&format!("{k}.aft_diameter_m"), d)?;
             }
-            if let Some(r) = s.roughness_m {
-                check_non_negative(&format!("{k}.roughness_m"), r)?;
-            }
-        }
-        if let Some(cd) = n.cd_override {
-            check_cd_override(&format!("{prefix}.nose.cd_override"), cd)?;
-        }
-        for (i, s) in self.body.iter().enumerate() {
-            if let Some(cd) = s.cd_override {
-                check_cd_override(&format!("{prefix}.body[{i}].cd_override"), cd)?;
-            }
+            check_surface(&k, s.roughness_m, s.cd_override)?;
         }
         let length = self.length_m();
         let station = |key: String, x: f64| {
@@ -504,13 +503,8 @@ impl AeroGeometry {
             }
             f.outline(&k)?;
             check_positive(&format!("{k}.thickness_m"), f.thickness_m)?;
-            if let Some(r) = f.roughness_m {
-                check_non_negative(&format!("{k}.roughness_m"), r)?;
-            }
+            check_surface(&k, f.roughness_m, f.cd_override)?;
             check_cant(&k, f.cant_deg)?;
-            if let Some(cd) = f.cd_override {
-                check_cd_override(&format!("{k}.cd_override"), cd)?;
-            }
             station(format!("{k}.position_m"), f.position_m)?;
         }
         for (i, t) in self.tube_fins.iter().enumerate() {
@@ -521,13 +515,8 @@ impl AeroGeometry {
             check_positive(&format!("{k}.length_m"), t.length_m)?;
             check_positive(&format!("{k}.outer_diameter_m"), t.outer_diameter_m)?;
             check_inner(&k, t.inner_diameter_m, t.outer_diameter_m)?;
-            if let Some(r) = t.roughness_m {
-                check_non_negative(&format!("{k}.roughness_m"), r)?;
-            }
+            check_surface(&k, t.roughness_m, t.cd_override)?;
             check_cant(&k, t.cant_deg)?;
-            if let Some(cd) = t.cd_override {
-                check_cd_override(&format!("{k}.cd_override"), cd)?;
-            }
             station(format!("{k}.position_m"), t.position_m)?;
         }
         for (i, l) in self.launch_lugs.iter().enumerate() {
@@ -535,12 +524,7 @@ impl AeroGeometry {
             check_positive(&format!("{k}.length_m"), l.length_m)?;
             check_positive(&format!("{k}.outer_diameter_m"), l.outer_diameter_m)?;
             check_inner(&k, l.inner_diameter_m, l.outer_diameter_m)?;
-            if let Some(r) = l.roughness_m {
-                check_non_negative(&format!("{k}.roughness_m"), r)?;
-            }
-            if let Some(cd) = l.cd_override {
-                check_cd_override(&format!("{k}.cd_override"), cd)?;
-            }
+            check_surface(&k, l.roughness_m, l.cd_override)?;
             station(format!("{k}.position_m"), l.position_m)?;
         }
         for (i, b) in self.rail_buttons.iter().enumerate() {
@@ -556,9 +540,7 @@ impl AeroGeometry {
                 fill: Fill::density(1.0),
             }
             .validate(&k)?;
-            if let Some(cd) = b.cd_override {
-                check_cd_override(&format!("{k}.cd_override"), cd)?;
-            }
+            check_surface(&k, None, b.cd_override)?;
             station(format!("{k}.position_m"), b.position_m)?;
         }
         check_non_negative(&format!("{prefix}.roughness_m"), self.roughness_m)?;
