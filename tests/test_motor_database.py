@@ -38,6 +38,8 @@ def test_every_curve_file_agrees_with_its_index_row():
         t, f = eng_points(e.path)
         impulse = float(np.sum((f[1:] + f[:-1]) / 2 * np.diff(t)))
         assert impulse == pytest.approx(e.total_impulse_ns, rel=1e-6), e.path
+        # The core's reading of the same file (with RASP's added (0, 0) start) gives the same impulse.
+        assert info["total_impulse_ns"] == pytest.approx(e.total_impulse_ns, rel=1e-6), e.path
 
 
 def test_a_design_finds_its_motor_by_digest_then_by_name():

@@ -169,8 +169,13 @@ def test_launch_conditions_motor_and_recovery(design):
     # The motor's aft end at the mount's aft end (no overhang), its CG at half its length.
     assert m["nozzle_exit_station_m"] == pytest.approx(0.5)
     assert m["propellant_cg_station_m"] == pytest.approx(0.5 - 0.035)
-    # The hardware: loaded less propellant mass (a curve motor's file gives only the propellant's drain).
-    assert by_name(imported)["motor_hardware"]["mass_kg"] == pytest.approx(0.015)
+    # The hardware: the curve file's loaded less propellant mass, which the core adds at the motor
+    # (not a component of the import, so a hand-written case gets it as well).
+    assert "motor_hardware" not in by_name(imported) and "hardware_mass_kg" not in m
+    from sdps.vehicle import budget
+
+    hardware = [c for c in budget(case)["components"] if c["name"] == "motor hardware"]
+    assert len(hardware) == 1 and hardware[0]["mass_kg"] == pytest.approx(0.015, rel=1e-12)
     chute = case["recovery"]["parachutes"][0]
     assert chute["trigger"] == "apogee" and chute["delay_s"] == 1.0
     assert chute["cd"] == 0.8  # OpenRocket's automatic parachute CD

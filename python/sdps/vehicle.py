@@ -88,6 +88,7 @@ _STYLE = {
     "liquid": ("#8ec5ff", "#1f5fa8", 4, "liquid oxidizer at ignition"),
     "grain": ("#e8c36a", "#8a6d1d", 4, "fuel grain"),
     "port": ("#ffffff", "#8a6d1d", 5, None),
+    "motor": ("#7f7f7f", "#404040", 3, "motor hardware"),
 }
 
 

@@ -612,6 +612,35 @@ fn static_fire<'py>(py: Python<'py>, case: &PyCase, ambient_pressure_pa: Option<
     Ok(d)
 }
 
+/// The motors of a thrust-curve file (.eng, .rse or CSV) as the core reads
+/// them: a list of dicts with `name`, `manufacturer`, `diameter_m`,
+/// `length_m`, `delays`, `total_mass_kg`, `propellant_mass_kg`,
+/// `end_time_s` (the last point), `burn_time_s`, `total_impulse_ns`,
+/// `peak_thrust_n` and `points` (time s, thrust N).
+#[pyfunction]
+fn curve_file<'py>(py: Python<'py>, path: &str) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let curves = sdps_core::propulsion::curve::load_file(std::path::Path::new(path)).map_err(to_py_err)?;
+    curves
+        .iter()
+        .map(|c| {
+            let d = PyDict::new(py);
+            d.set_item("name", &c.name)?;
+            d.set_item("manufacturer", &c.manufacturer)?;
+            d.set_item("diameter_m", c.diameter_m)?;
+            d.set_item("length_m", c.length_m)?;
+            d.set_item("delays", &c.delays)?;
+            d.set_item("total_mass_kg", c.total_mass_kg)?;
+            d.set_item("propellant_mass_kg", c.propellant_mass_kg)?;
+            d.set_item("end_time_s", c.end_time_s())?;
+            d.set_item("burn_time_s", c.burn_time_s())?;
+            d.set_item("total_impulse_ns", c.total_impulse_ns())?;
+            d.set_item("peak_thrust_n", c.peak_thrust_n())?;
+            d.set_item("points", c.points())?;
+            Ok(d)
+        })
+        .collect()
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCase>()?;
@@ -626,6 +655,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(estimate_aero, m)?)?;
     m.add_function(wrap_pyfunction!(estimate_aero_geometry, m)?)?;
     m.add_function(wrap_pyfunction!(static_fire, m)?)?;
+    m.add_function(wrap_pyfunction!(curve_file, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("SdpsError", m.py().get_type::<errors::SdpsError>())?;
     m.add("InputError", m.py().get_type::<InputError>())?;

@@ -99,5 +99,5 @@ def show(args: argparse.Namespace) -> int:
           f"hardware {e.total_mass_kg - e.propellant_mass_kg:.4f} kg, CG {e.cg_x_m:.4f} m from the fore end")
     print(f"  curve file: {e.path}")
     print(f"  in a case: [motor] kind = \"curve\", designation = \"{e.path.stem}\" "
-          f"(and its {e.total_mass_kg - e.propellant_mass_kg:.4f} kg hardware as a component)")
+          f"(its {e.total_mass_kg - e.propellant_mass_kg:.4f} kg hardware joins the vehicle at the motor)")
     return 0

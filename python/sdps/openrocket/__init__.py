@@ -85,10 +85,7 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
     case["vehicle"] = {"reference_diameter_m": ref_d, "length_m": length, "components": imported.components}
     motor_part = conditions.motor_section(root, imported.motor_mounts, sim, motor, notes)
     if motor_part is not None:
-        case["motor"], casing = motor_part
-        if casing is not None:
-            imported.components.append(casing)
-            imported.sources.append("motor hardware (the loaded motor less its propellant)")
+        case["motor"] = motor_part
     recovery = conditions.recovery_section(imported.parachutes, case.get("motor"), notes)
     motor_label = case["motor"].pop("_label", "") if "motor" in case else ""
     if "motor" in case:

@@ -141,8 +141,9 @@ def _delay(motor: ET.Element | None) -> float:
 
 
 def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None, motor_file: str | Path | None,
-                  notes: list[str]) -> tuple[dict, dict | None] | None:
-    """The ``[motor]`` section and the motor hardware as a component (the curve's mass is its propellant)."""
+                  notes: list[str]) -> dict | None:
+    """The ``[motor]`` section. The core adds the motor's hardware (the curve's loaded mass less its
+    propellant) at the motor, as OpenRocket does; a team's curve without masses is an error there."""
     config = sim.config_id if sim is not None else next(
         (m.get("configid") for m in root.find("rocket").findall("motorconfiguration") if m.get("default") == "true"),
         None)
@@ -162,15 +163,13 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
     overhang = float(number(mm, "overhang", 0.0) or 0.0) if mm is not None else 0.0
     if motor_file is not None:
         info = curve_info(Path(motor_file))
-        file_path, total, prop, length, diameter = (Path(motor_file).resolve(), info["total_mass_kg"],
-                                                    info["propellant_mass_kg"], info["length_m"], info["diameter_m"])
+        file_path, length = Path(motor_file).resolve(), info["length_m"]
         cg_x = length / 2
         label = f"{info['manufacturer']} {info['name']} (from {motor_file})"
         delay = _delay(m)
     else:
         entry = find_motor(m.findtext("manufacturer") or "", m.findtext("designation") or "", m.findtext("digest"))
-        file_path, total, prop, length, diameter, cg_x = (entry.path, entry.total_mass_kg, entry.propellant_mass_kg,
-                                                           entry.length_m, entry.diameter_m, entry.cg_x_m)
+        file_path, length, cg_x = entry.path, entry.length_m, entry.cg_x_m
         label = f"{entry.manufacturer} {entry.designation}"
         delay = _delay(m)
     aft = (mount.aft_m if mount is not None else 0.0) + overhang
@@ -189,12 +188,7 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
     section = {"kind": "curve", "file": str(file_path), "nozzle_exit_station_m": aft,
                "propellant_cg_station_m": fore + cg_x, "ignition_time_s": ignition,
                "_label": label, "_ejection_s": (ignition + burn_end + delay) if math.isfinite(delay) else None}
-    casing = None
-    if total > prop > 0 or total > 0 and prop == 0:
-        casing = {"name": "motor_hardware", "shape": "tube", "position_m": fore, "length_m": length,
-                  "outer_diameter_m": diameter, "wall_m": min(0.1 * diameter, 0.5 * diameter - 1e-4),
-                  "mass_kg": total - prop}
-    return section, casing
+    return section
 
 
 def recovery_section(parachutes: list[dict], motor: dict | None, notes: list[str]) -> list[dict]:

@@ -96,67 +96,16 @@ def find_motor(manufacturer: str, designation: str, digest: str | None = None) -
 
 
 def curve_info(path: str | Path) -> dict:
-    """What the importer needs from a thrust-curve file: name, manufacturer, diameter and length (m),
-    loaded and propellant masses (kg), and the time of its last point (s, the burnout that OpenRocket's
-    ejection delay counts from). Formats as the core reads them (see crates/sdps-core/src/propulsion/curve.rs):
-    RASP .eng, RockSim .rse, CSV ``time_s,thrust_n[,mass_kg]`` whose mass column is the motor's mass."""
-    path = Path(path)
-    try:
-        raw = path.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise InputError(f"motor file {path}: cannot be read ({exc.strerror or exc})") from exc
-    suffix = path.suffix.lower()
-    info = {"name": path.stem, "manufacturer": "", "diameter_m": 0.0, "length_m": 0.0, "total_mass_kg": 0.0,
-            "propellant_mass_kg": 0.0, "end_time_s": 0.0}
-    try:
-        if suffix == ".eng":
-            header = None
-            for line in raw.splitlines():
-                words = line.split(";")[0].split()
-                if not words:
-                    continue
-                if header is None:
-                    header = words
-                    info.update(name=words[0], diameter_m=float(words[1]) / 1000, length_m=float(words[2]) / 1000,
-                                propellant_mass_kg=float(words[4]), total_mass_kg=float(words[5]),
-                                manufacturer=" ".join(words[6:]))
-                    continue
-                try:
-                    t = float(words[0])
-                except ValueError:
-                    break  # the next motor's header
-                info["end_time_s"] = max(info["end_time_s"], t)
-        elif suffix == ".rse":
-            import xml.etree.ElementTree as ET
+    """The first motor of a thrust-curve file as the core reads it (``sdps._core.curve_file``: RASP .eng,
+    RockSim .rse, CSV ``time_s,thrust_n[,mass_kg]``): name, manufacturer, diameter and length (m), loaded
+    and propellant masses (kg), the time of its last point (``end_time_s``, the burnout that OpenRocket's
+    ejection delay counts from), burn time, total impulse, peak thrust and the points."""
+    from sdps import _core
 
-            engine = ET.fromstring(raw).find(".//engine")
-            info.update(name=engine.get("code", path.stem), manufacturer=engine.get("mfg", ""),
-                        diameter_m=float(engine.get("dia", 0)) / 1000, length_m=float(engine.get("len", 0)) / 1000,
-                        total_mass_kg=float(engine.get("initWt", 0)) / 1000,
-                        propellant_mass_kg=float(engine.get("propWt", 0)) / 1000,
-                        end_time_s=max(float(p.get("t", 0)) for p in engine.iter("eng-data")))
-        else:
-            rows, masses = [], []
-            for line in raw.splitlines():
-                if line.startswith("#"):
-                    for word in line[1:].split():
-                        key, _, value = word.partition("=")
-                        if key in ("diameter_m", "length_m"):
-                            info[key] = float(value)
-                        elif key in ("manufacturer", "designation"):
-                            info["name" if key == "designation" else key] = value
-                    continue
-                cells = [c.strip() for c in line.split(",")]
-                try:
-                    values = [float(c) for c in cells]
-                except ValueError:
-                    continue  # the header line
-                rows.append(values[0])
-                if len(values) > 2:
-                    masses.append(values[2])
-            info["end_time_s"] = max(rows) if rows else 0.0
-            if masses:
-                info.update(total_mass_kg=masses[0], propellant_mass_kg=masses[0] - masses[-1])
-    except (ValueError, IndexError, AttributeError) as exc:
-        raise InputError(f"motor file {path}: not a thrust curve the importer can read ({exc})") from exc
-    return info
+    try:
+        motors = _core.curve_file(str(path))
+    except _core.SdpsError as exc:
+        raise InputError(f"motor file {path}: {exc}") from exc
+    if not motors:
+        raise InputError(f"motor file {path}: no motor in the file")
+    return motors[0]

@@ -5,8 +5,10 @@
 //! |---------------------------|------------------------------|---------------------------------------------------|
 //! | components with a grain/tank | constant thrust or curve  | `[Grain, Tank]` from the components                |
 //! | components or `vehicle.mass` | hybrid                    | `[Tank, Grain]` from `[motor.tank]`/`[motor.grain]` at their stations |
-//! | components or `vehicle.mass` | constant thrust or curve  | `[Point]` at `motor.propellant_cg_station_m`      |
+//! | components or `vehicle.mass` | constant thrust or curve  | `[Point]` at `motor.propellant_cg_station_m` (a curve motor: default its middle) |
 //! | either                    | none                         | none                                              |
+//!
+//! A curve motor's hardware joins the empty vehicle ([`super::curve_motor`]).
 
 use super::motor::{hybrid_config, tank_geometry};
 use super::on_axis;
@@ -81,7 +83,11 @@ fn hybrid_parts(case: &Case) -> SdpsResult<(Vec<PropellantPart>, f64, f64)> {
 
 /// The mass model of a checked case (see the module docs for the decision).
 pub fn mass(case: &Case) -> SdpsResult<VehicleMass> {
-    let dry = dry_vehicle(case)?;
+    let mut dry = dry_vehicle(case)?;
+    // A curve motor's hardware stays with the vehicle through the flight.
+    if let Some(hardware) = super::curve_motor::hardware(case)? {
+        dry = dry + hardware.body;
+    }
     if case.motor.kind == MotorKind::None {
         return Ok(VehicleMass::dry_only(dry));
     }
@@ -117,12 +123,16 @@ pub fn mass(case: &Case) -> SdpsResult<VehicleMass> {
             fuel_mass_kg: parts.fuel_mass_kg,
         });
     }
-    if propellant_mass_kg(case) > 0.0 && case.motor.propellant_cg_station_m.is_none() {
-        return Err(SdpsError::Config(
-            "motor.propellant_cg_station_m: missing: where the propellant sits (m aft of the nose tip)".into(),
-        ));
-    }
-    let station = case.motor.propellant_cg_station_m.unwrap_or(dry.cg_station_m());
+    let station = if case.motor.kind == MotorKind::Curve {
+        super::curve_motor::propellant_station_m(case)?
+    } else {
+        if propellant_mass_kg(case) > 0.0 && case.motor.propellant_cg_station_m.is_none() {
+            return Err(SdpsError::Config(
+                "motor.propellant_cg_station_m: missing: where the propellant sits (m aft of the nose tip)".into(),
+            ));
+        }
+        case.motor.propellant_cg_station_m.unwrap_or(dry.cg_station_m())
+    };
     Ok(VehicleMass {
         dry,
         parts: vec![PropellantPart::Point { station_m: station }],

@@ -6,6 +6,7 @@
 //! [`FlightSetup`]. File errors surface here, before the flight starts.
 
 mod aero;
+pub mod curve_motor;
 mod mass;
 pub mod motor;
 pub mod parts;
@@ -195,6 +196,18 @@ fn motor_assumptions(case: &Case, motor: Option<&Motor>) -> SdpsResult<Vec<Strin
                 curve_motor.propellant_mass_kg
             ));
         }
+    }
+    if let Some(hardware) = curve_motor::hardware(case)? {
+        out.push(hardware.line);
+    }
+    if m.kind == MotorKind::Curve
+        && m.propellant_cg_station_m.is_none()
+        && !vehicle_parts(case)?.is_some_and(|p| p.holds_propellant())
+    {
+        out.push(format!(
+            "motor.propellant_cg_station_m: the motor's middle, {:.3} m",
+            curve_motor::propellant_station_m(case)?
+        ));
     }
     for c in &case.vehicle.components {
         let tank = c.shape == crate::case::vehicle::ComponentShape::OxidizerTank;
@@ -391,30 +404,10 @@ pub fn motor(case: &Case) -> SdpsResult<Option<Motor>> {
             propellant_mass_kg(case),
         )?,
         MotorKind::Curve => {
-            // No file: the designation names a motor of the database (its file holds only it).
-            let (path, from_database) = match (&m.file, &m.designation) {
-                (Some(file), _) => (case.resolve(file), false),
-                (None, Some(name)) => (crate::propulsion::database::find(name)?, true),
-                (None, None) => (case.resolve(""), false),
-            };
-            let curves = crate::propulsion::curve::load_file(&path)?;
-            match m.designation.as_ref().filter(|_| !from_database) {
-                Some(name) => crate::propulsion::curve::select(&curves, name)
-                    .map_err(|e| match e {
-                        // The curve module names its own argument; the case's key is this one.
-                        SdpsError::InvalidValue { value, expected, .. } => SdpsError::InvalidValue {
-                            field: "motor.designation".into(),
-                            value,
-                            expected,
-                        },
-                        other => SdpsError::Config(format!("motor.designation: {other}")),
-                    })?
-                    .clone(),
-                None => curves
-                    .into_iter()
-                    .next()
-                    .ok_or_else(|| SdpsError::file(&path, None, "no motor in the file"))?,
-            }
+            let (curve, path) = curve_motor::thrust_curve(case)?;
+            curve_motor::file_propellant_kg(case, &curve, &path)?;
+            curve_motor::hardware_mass_kg(case, &curve, &path)?;
+            curve
         }
     };
     // Propellant in the vehicle's components, else the case's propellant mass,

@@ -362,6 +362,24 @@ impl Case {
                 }
             }
         }
+        if m.kind != MotorKind::Curve {
+            for (key, given) in [
+                ("hardware_mass_kg", m.hardware_mass_kg.is_some()),
+                ("length_m", m.length_m.is_some()),
+            ] {
+                if given {
+                    return Err(SdpsError::Config(format!(
+                        "motor.{key}: only used by kind = \"curve\" (a thrust-curve motor)"
+                    )));
+                }
+            }
+        }
+        if let Some(v) = m.hardware_mass_kg {
+            require_non_negative("motor.hardware_mass_kg", v)?;
+        }
+        if let Some(v) = m.length_m {
+            require_positive("motor.length_m", v)?;
+        }
         if m.propellant_mass_kg.is_some() && (m.oxidizer_mass_kg.is_some() || m.fuel_mass_kg.is_some()) {
             return Err(SdpsError::Config(
                 "motor: give propellant_mass_kg or oxidizer_mass_kg/fuel_mass_kg, not both".into(),

@@ -389,9 +389,18 @@ pub struct MotorConfig {
     pub oxidizer_mass_kg: Option<f64>,
     #[serde(default)]
     pub fuel_mass_kg: Option<f64>,
-    /// Centre of mass of the propellant, m aft of the nose tip.
+    /// Centre of mass of the propellant, m aft of the nose tip (a curve
+    /// motor: default the motor's middle).
     #[serde(default)]
     pub propellant_cg_station_m: Option<f64>,
+    /// A curve motor's hardware (case, closures, nozzle), kg, added to the
+    /// vehicle at the motor (default: the curve file's loaded mass less its
+    /// propellant; 0 when the vehicle's mass already includes the motor case).
+    #[serde(default)]
+    pub hardware_mass_kg: Option<f64>,
+    /// A curve motor's length, m (default: the curve file's).
+    #[serde(default)]
+    pub length_m: Option<f64>,
     /// Nozzle exit, m aft of the nose tip (default: the vehicle's length).
     #[serde(default)]
     pub nozzle_exit_station_m: Option<f64>,

@@ -447,7 +447,9 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
         }
         None => {
             report.source = "mass";
-            let dry = MassProperties::point(burnout.mass_kg, burnout.cg_body_m);
+            let given = case.vehicle.mass.as_ref().map_or(0.0, |m| m.mass_kg);
+            let station = case.vehicle.mass.as_ref().map_or(0.0, |m| m.cg_station_m);
+            let dry = MassProperties::point(given, Vector3::new(-station, 0.0, 0.0));
             report.components.push(item("vehicle.mass", "given", &dry, dry.mass_kg));
             propellant_items(&mass, &ignition_sample, propellant, &mut report);
             let r = 0.5 * d_ref;
@@ -457,6 +459,19 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
                 polygons: vec![rectangle(0.0, length, -r, r)],
             });
         }
+    }
+    if let Some(h) = build::curve_motor::hardware(case)? {
+        report
+            .components
+            .push(item("motor hardware", "tube", &h.body, h.body.mass_kg));
+        let r = h.placement.radius_m.max(0.25 * d_ref);
+        let (x0, x1) = (h.placement.fore_station_m, h.placement.nozzle_exit_station_m);
+        report.outlines.push(Outline {
+            name: "motor hardware".into(),
+            role: "motor",
+            polygons: vec![rectangle(x0, x1, r - 0.1 * r, r), rectangle(x0, x1, -r, -r + 0.1 * r)],
+        });
+        report.notes.push(h.line);
     }
     if cp.is_none() {
         if let Err(e) = build::aerodynamics(case) {
