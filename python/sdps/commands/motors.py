@@ -64,10 +64,13 @@ def find(name: str):
         return exact[0]
     if len(exact) > 1:
         names = ", ".join(e.path.stem for e in exact[:6])
-        raise InputError(f"motors show {name!r}: {len(exact)} curves match; name one by its file: {names}")
-    close = matches(name)[:5]
-    hint = f"; did you mean {', '.join(f'{e.manufacturer} {e.designation}' for e in close)}?" if close else ""
-    raise InputError(f"motors show {name!r}: no such motor in the database{hint}")
+        raise InputError(f"motor {name!r}: {len(exact)} curves match; name one by its file: {names}")
+    # Every word found ("Cesaroni 4895L1395" for Cesaroni Technology Inc. 4895L1395-P): one motor only.
+    close = matches(name)
+    if close and all(e.digest == close[0].digest for e in close):
+        return close[0]
+    hint = f"; did you mean {', '.join(e.path.stem for e in close[:5])}?" if close else ""
+    raise InputError(f"motor {name!r}: no such motor in the database{hint}")
 
 
 def search(args: argparse.Namespace) -> int:

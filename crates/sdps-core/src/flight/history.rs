@@ -77,6 +77,8 @@ pub const COLUMNS: [&str; 52] = [
     "density_kg_m3",
     "pressure_pa",
     "temperature_k",
+    // The gravitation's magnitude (inertial, without the centrifugal term of
+    // the rotating Earth: 9.815 m/s² at 33 deg N where a plumb line feels 9.796).
     "gravity_m_s2",
     "ecef_x_m",
     "ecef_y_m",
