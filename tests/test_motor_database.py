@@ -46,6 +46,10 @@ def test_a_design_finds_its_motor_by_digest_then_by_name():
     # The digest of dual-parachute-deployment.ork's J570W (OpenRocket's example design).
     by_digest = find_motor("AeroTech", "anything", "14373c65485521035497b1db20e110d3")
     assert (by_digest.manufacturer, by_digest.designation) == ("AeroTech", "J570W")
+    # One curve under two names (the index lists AeroTech G40 and G40W with one digest): the design's name.
+    g40 = "96f84e3d549cb6ae6e52df6732fe1bfc"
+    assert find_motor("AeroTech", "G40W", g40).designation == "G40W"
+    assert find_motor("AeroTech", "G40", g40).designation == "G40"
     by_name = find_motor("Aerotech", "J570W")
     assert by_name.designation == "J570W" and by_name.total_mass_kg == pytest.approx(0.886144)
 

@@ -61,13 +61,34 @@ def test_base_drag_hack_apogee_known_gap():
         assert 0.0 < d < 0.10, f"simulation {i}: apogee {d:+.1%} from OpenRocket's"
 
 
-def test_every_comparable_flight_within_five_percent():
+@pytest.fixture(scope="module")
+def all_rows():
+    """Every stored simulation of the 17 designs, imported and flown once for the tests below."""
+    script = flights_script()
+    return script, script.all_rows()
+
+
+def test_every_design_imports_and_every_simulation_flies(all_rows):
+    # The issue's bar: all 17 designs import, every stored simulation gives a case that flies (what
+    # sdps cannot fly as OpenRocket does is named in the notes, never an error).
+    script, rows = all_rows
+    assert len({r.design for r in rows}) == 17
+    failed = [(r.design, r.simulation, r.error) for r in rows if r.error]
+    assert not failed, failed
+    # At least 80 % of the comparable flights within 2 % of OpenRocket's apogee (the others are
+    # explained in docs/validation/openrocket-import.md).
+    comparable = [r for r in rows if r.comparable]
+    within = [r for r in comparable if abs(script.deviation(r, "maxaltitude")) <= 0.02]
+    assert len(comparable) >= 24 and len(within) >= 0.8 * len(comparable), (len(within), len(comparable))
+
+
+def test_every_comparable_flight_within_five_percent(all_rows):
     # Every stored simulation that sdps flies as OpenRocket does (one stage, no pods or clusters):
     # apogee and maximum speed within 5 %. Wider than the 2 % bar above because the larger designs
     # fly faster and longer, where the two estimators' transonic and coast drag differ more (the
     # table of docs/validation/openrocket-flights.md gives each number).
-    script = flights_script()
-    rows = [r for r in script.all_rows() if r.comparable and r.design != "base-drag-hack-short-wide"]
+    script, rows = all_rows
+    rows = [r for r in rows if r.comparable and r.design != "base-drag-hack-short-wide"]
     assert len(rows) >= 20  # the single-stage designs' simulations (the base drag hack: above)
     for r in rows:
         for key in ("maxaltitude", "maxvelocity"):

@@ -273,7 +273,8 @@ def test_cli_import_and_run(design, tmp_path):
 # -- against OpenRocket's stored results ------------------------------------------------------------
 
 TIMESERIES = [("a-simple-model-rocket", "A_simple_model_rocket", "Sustainer", 5),
-              ("dual-parachute-deployment", "Dual_parachute_deployment", "Sustainer", 6)]
+              ("dual-parachute-deployment", "Dual_parachute_deployment", "Sustainer", 6),
+              ("simulation-extensions", "Simulation_extensions", "Primary_stage", 3)]
 
 
 @needs_shared

@@ -489,6 +489,14 @@ class Converter:
         # OpenRocket's points run from the root leading edge [0, 0] round the outline to the root
         # trailing edge; x aft, y outward: the free-form fins' points_m as they are.
         points = [[float(p.get("x", "0")), float(p.get("y", "0"))] for p in el.iter("point")]
+        if len(points) >= 2 and points[-1][0] > 0 and points[-1][1] != 0.0:
+            # A root that follows a nose or transition (its trailing edge off y = 0): heights are taken
+            # above the straight root line, so the fin's exposed outline stands on a cylinder.
+            x_end, y_end = points[-1]
+            points = [[x, y - y_end * x / x_end] for x, y in points]
+            points[-1][1] = 0.0
+            self.out.notes.append(f"{node.path}: the fin root follows a curved body; flown on a straight root "
+                              "(heights above the line from its leading to its trailing edge)")
         comp = self._fin_common(node, override)
         comp.update({"shape": "freeform_fins", "points_m": points})
         self.add(node, comp)

@@ -82,11 +82,12 @@ def find_motor(manufacturer: str, designation: str, digest: str | None = None) -
         raise InputError("motor database: no folder with an index.csv found (set SDPS_MOTOR_DIR, or give the "
                          "motor with --motor FILE)")
     entries = [e for d in dirs for e in _index(d)]
-    if digest:
-        for e in entries:
-            if e.digest == digest:
-                return e
     want_d, want_m = _norm(designation), _norm(manufacturer)
+    if digest:
+        # One curve may be listed under several names (AeroTech G40 and G40W): the design's name first.
+        same = [e for e in entries if e.digest == digest]
+        if same:
+            return next((e for e in same if _norm(e.designation) == want_d), same[0])
     named = [e for e in entries if _norm(e.designation) == want_d or _norm(e.common_name) == want_d]
     made = [e for e in named if want_m and (want_m in _norm(e.manufacturer) or _norm(e.manufacturer) in want_m)]
     if made or named:

@@ -18,7 +18,7 @@
 //!
 //! Missing data is an error, never a silent zero: a curve that states no
 //! propellant with none in the case would fly a motor that never gets lighter
-//! (Defiance Mk IV then reaches 11.6 km instead of 9.2 km), and a curve that
+//! (an apogee far too high), and a curve that
 //! states no loaded mass above its propellant with no `hardware_mass_kg` would
 //! leave the case out of the vehicle.
 
