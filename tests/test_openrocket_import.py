@@ -333,3 +333,15 @@ def test_a_damaged_design_is_an_error_or_a_case_never_a_traceback(design, tmp_pa
                 import_ork(damaged, motor=eng)
             except sdps.SdpsError as exc:
                 assert "\n" not in str(exc), (mode, el.tag, str(exc))
+
+
+def test_a_teams_curve_without_masses_is_an_error_naming_the_key(design, tmp_path):
+    # A static-fire CSV (time, thrust; no mass column): flown with zero propellant and no case it
+    # would climb far too high; the core refuses it in one line that names the key to give.
+    ork, _ = design
+    csv = tmp_path / "static-fire.csv"
+    csv.write_text("time_s,thrust_n\n0,0\n0.05,30\n1.0,25\n1.1,0\n")
+    r = subprocess.run([sys.executable, "-m", "sdps", "run", str(ork), "--motor", str(csv), "--no-files"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2, r.stdout
+    assert "motor.propellant_mass_kg: missing" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
