@@ -25,6 +25,7 @@ __all__ = [
     "estimate_aero",
     "estimate_aero_geometry",
     "static_fire",
+    "curve_file",
     "__version__",
     "SdpsError",
     "InputError",
@@ -77,6 +78,7 @@ def estimate_aero_geometry(
     altitude_m: float = 0.0,
 ) -> dict[str, _Floats]: ...
 def static_fire(case: Case, ambient_pressure_pa: float | None = None) -> dict[str, Any]: ...
+def curve_file(path: str) -> list[dict[str, Any]]: ...
 def atmosphere(
     altitude_m: _Floats,
     temperature_offset_k: float = 0.0,
