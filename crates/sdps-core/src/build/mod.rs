@@ -10,6 +10,7 @@ pub mod curve_motor;
 mod mass;
 pub mod motor;
 pub mod parts;
+pub mod stages;
 
 pub use aero::{aerodynamics, dry_cg_station_m, estimated_aerodynamics, flown_aerodynamics, FlownAero};
 #[allow(deprecated)]
@@ -82,6 +83,7 @@ impl Case {
         vehicle_parts(self)?;
         // The rail guides after them: the vehicle's aft end may come from the components.
         rail_guides(self)?;
+        stages::validate_stages(self)?;
         self.validate_simulation()
     }
 }
@@ -444,6 +446,12 @@ pub fn motor(case: &Case) -> SdpsResult<Option<Motor>> {
 impl FlightSetup {
     /// Builds the models of a checked case.
     pub fn from_case(case: &Case) -> SdpsResult<Self> {
+        if !case.stages.is_empty() {
+            return Err(SdpsError::Config(format!(
+                "stages: {} stages: this command flies one body (sdps run and sdps.simulate fly staged cases)",
+                case.stages.len() + 1
+            )));
+        }
         let env = environment(case)?;
         let shape = match env.earth {
             EarthFrame::Round { shape, .. } => shape,
@@ -537,5 +545,8 @@ impl FlightSetup {
 
 /// Builds and flies a case, recording the history.
 pub fn simulate(case: &Case) -> SdpsResult<Flight> {
+    if !case.stages.is_empty() {
+        return Ok(stages::staged_setup(case)?.run(true));
+    }
     Ok(FlightSetup::from_case(case)?.run(true))
 }

@@ -17,6 +17,7 @@ pub mod check;
 pub mod derived;
 pub mod montecarlo;
 pub mod motor;
+pub mod stages;
 pub mod vehicle;
 
 use crate::env::GravityModel;
@@ -49,6 +50,10 @@ pub struct Case {
     pub motor: MotorConfig,
     #[serde(default)]
     pub recovery: RecoveryConfig,
+    /// Lower stages, in the order they separate (the first burns from the
+    /// pad); each flies on to its own landing point ([`stages`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<stages::StageConfig>,
     #[serde(default)]
     pub simulation: SimulationConfig,
     /// Monte Carlo dispersion settings (`sdps montecarlo`); a single flight ignores them.
@@ -404,9 +409,14 @@ pub struct MotorConfig {
     /// Nozzle exit, m aft of the nose tip (default: the vehicle's length).
     #[serde(default)]
     pub nozzle_exit_station_m: Option<f64>,
-    /// Ignition time after the start of the simulation, s.
+    /// Ignition time after the start of the simulation (or after the
+    /// separation of the stage below, with `ignition_after = "separation"`), s.
     #[serde(default)]
     pub ignition_time_s: f64,
+    /// What `ignition_time_s` counts from: the launch, or the separation of
+    /// the stage below (a staged case's upper motors).
+    #[serde(default)]
+    pub ignition_after: stages::IgnitionAfter,
     /// Thrust misalignment [pitch, yaw], deg.
     #[serde(default)]
     pub misalignment_deg: [f64; 2],

@@ -305,6 +305,10 @@ pub struct ComponentConfig {
     /// Station of the component's fore end (fins: the root leading edge), m aft of the nose tip.
     #[serde(default)]
     pub position_m: f64,
+    /// The lower stage (`[[stages]]` name) the component belongs to; none: the
+    /// upper stage, which flies `[motor]` and `[recovery]` to the end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stage: Option<String>,
     /// Sideways offset of the component's axis (starboard, down), m.
     #[serde(default)]
     pub offset_y_m: f64,

@@ -26,6 +26,8 @@ pub enum FlightEvent {
     Burnout,
     /// A hybrid motor's tank runs out of liquid.
     LiquidRunout,
+    /// The stack climbs through a stage's separation altitude.
+    SeparationAltitude,
 }
 
 impl FlightEvent {
@@ -40,6 +42,7 @@ impl FlightEvent {
             FlightEvent::Impact => "impact",
             FlightEvent::Burnout => "burnout",
             FlightEvent::LiquidRunout => "liquid_runout",
+            FlightEvent::SeparationAltitude => "separation_altitude",
         }
     }
 }

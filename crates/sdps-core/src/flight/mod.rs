@@ -12,6 +12,7 @@ pub mod hybrid;
 pub mod motor;
 pub mod recovery;
 mod runner;
+pub mod staging;
 pub mod summary;
 pub mod tipoff;
 pub mod warnings;
@@ -153,4 +154,7 @@ pub struct Flight {
     pub end_reason: EndReason,
     /// The state vector at the end (see [`crate::dynamics::state`] for its layout).
     pub final_state: Vec<f64>,
+    /// The stages a staged flight dropped, each flown from its separation to
+    /// its own end (empty for one body).
+    pub bodies: Vec<Flight>,
 }

@@ -115,6 +115,17 @@ impl Motor {
         }
     }
 
+    /// Lights the motor at `t_s` instead (an upper stage lit after a separation).
+    pub fn set_ignition_time_s(&mut self, t_s: f64) {
+        match self {
+            Motor::Curve(m) => {
+                m.ignition_time_s = t_s;
+                m.phase = BurnPhase::BeforeIgnition;
+            }
+            Motor::Hybrid(h) => h.ignition_time_s = t_s,
+        }
+    }
+
     /// Burnout time when it is known in advance (a curve), s.
     pub fn scheduled_burnout_time_s(&self) -> Option<f64> {
         match self {

@@ -15,10 +15,11 @@ use super::history::{self, History, Phase, WIDTH};
 use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
 use super::motor::{BurnPhase, Motor};
 use super::recovery::DeployTrigger;
+use super::staging::{self, SeparationRule, StagedSetup};
 use super::summary::{Deployment, EndReason, Event, Summary};
 use super::tipoff::{TipOffStart, TipOffSystem};
 use super::warnings;
-use super::{Flight, FlightSetup};
+use super::{Flight, FlightSetup, FlightWarning};
 use super::{RailGuides, Start};
 use crate::dynamics::eom::{dcm_from_euler_321, Evaluation, SixDof};
 use crate::dynamics::models::{NoAero, NoThrust, Propulsion};
@@ -102,7 +103,7 @@ impl FlightSetup {
     /// Flies the case. A numerical failure ends the flight with the reason and
     /// keeps the partial history; it is not an error.
     pub fn run(&self, record: bool) -> Flight {
-        Runner::new(self, record).run()
+        Runner::new(self, record).run_inner().0
     }
 }
 
@@ -154,6 +155,50 @@ struct Runner<'a> {
     max_rail_travel_m: f64,
     /// Extremes for the warnings.
     tracked: warnings::Tracked,
+    /// A staged flight's setups, and the phase flown now (`setup` is its setup).
+    staged: Option<&'a StagedSetup>,
+    phase_index: usize,
+    /// When the current phase's separation happens, once known, s.
+    separation_due_s: Option<f64>,
+    /// A separation is due now: the loop splits the state and goes on with the next phase.
+    pending_split: bool,
+    /// The dropped stages: (stage index, time, state, motor, burnt out).
+    separated: Vec<Separated>,
+    /// Warnings of the staging itself.
+    stage_warnings: Vec<FlightWarning>,
+    /// A start from a given time and state (a dropped stage), instead of the setup's start.
+    start_state: Option<(f64, Vec<f64>)>,
+}
+
+/// A stage dropped at a separation, to be flown on from there.
+pub(crate) struct Separated {
+    pub stage: usize,
+    pub time_s: f64,
+    pub state: Vec<f64>,
+    pub motor: Option<Motor>,
+    pub burnt_out: bool,
+}
+
+/// Flies a staged flight's phases to the end; returns the flight of the upper
+/// stage (from the pad) and the dropped stages to fly on.
+pub(crate) fn run_phases(staged: &StagedSetup, record: bool) -> (Flight, Vec<Separated>) {
+    let mut runner = Runner::new(&staged.phases[0], record);
+    runner.staged = Some(staged);
+    runner.arm_separation();
+    runner.run_inner()
+}
+
+/// Flies a dropped stage from its separation: the setup's models from (t, y),
+/// with the motor as it was then.
+pub(crate) fn run_from_state(setup: &FlightSetup, dropped: Separated, record: bool) -> Flight {
+    let mut runner = Runner::new(setup, record);
+    runner.mode = Mode::Free;
+    runner.motor = dropped.motor;
+    runner.hybrid = runner.motor.as_ref().and_then(Motor::hybrid).cloned();
+    runner.burnout_done = dropped.burnt_out || runner.motor.is_none();
+    runner.runout_done = runner.burnout_done || runner.hybrid.is_none();
+    runner.start_state = Some((dropped.time_s, dropped.state));
+    runner.run_inner().0
 }
 
 impl<'a> Runner<'a> {
@@ -203,7 +248,94 @@ impl<'a> Runner<'a> {
             last_tracked_s: 0.0,
             max_rail_travel_m: 0.0,
             tracked: warnings::Tracked::default(),
+            staged: None,
+            phase_index: 0,
+            separation_due_s: None,
+            pending_split: false,
+            separated: Vec::new(),
+            stage_warnings: Vec::new(),
+            start_state: None,
         }
+    }
+
+    /// The separation of the current phase, if it has one.
+    fn separation(&self) -> Option<&'a staging::Separation> {
+        self.staged.and_then(|s| s.separations.get(self.phase_index))
+    }
+
+    /// Schedules the current phase's separation when its time is known now.
+    fn arm_separation(&mut self) {
+        self.separation_due_s = match self.separation() {
+            Some(sep) => match sep.rule {
+                SeparationRule::AtTime(t) => Some(t + sep.delay_s),
+                _ => None,
+            },
+            None => None,
+        };
+    }
+
+    /// At a separation: the dropped stage is kept to fly on, the flight goes on
+    /// with the next phase's models; returns the next phase's state.
+    fn separate(&mut self, t: f64, y: &[f64]) -> Vec<f64> {
+        let staged = self.staged.expect("a separation needs a staged setup");
+        let k = self.phase_index;
+        let (next, dropped, sep) = (&staged.phases[k + 1], &staged.dropped[k], &staged.separations[k]);
+        let e = self.evaluate(t, y, None);
+        let mut next_motor = next.motor.clone();
+        if let (Some(m), Some(delay)) = (next_motor.as_mut(), staged.ignite_after_separation[k]) {
+            m.set_ignition_time_s(t + delay);
+        }
+        let propulsion = next_motor
+            .as_ref()
+            .map_or(&NoThrust as &dyn Propulsion, |m| m.as_propulsion());
+        let mut next_states = vec![0.0; propulsion.state_count()];
+        propulsion.initial_states(&mut next_states);
+        let upper_sample = next_motor.as_ref().map(Motor::ignition_sample).unwrap_or_default();
+        let parts = staging::split(
+            t,
+            y,
+            &e.mass,
+            next.mass.as_ref(),
+            &next_states,
+            &upper_sample,
+            dropped.mass.as_ref(),
+            &e.propulsion,
+            staged.dropped_origin_m[k],
+            sep.impulse_n_s,
+        );
+        if parts.mass_mismatch > 1e-6 {
+            self.stage_warnings.push(FlightWarning {
+                code: "stage_mass_mismatch".into(),
+                message: format!(
+                    "at the separation of {}: the stack weighs {:.4} kg, the parts {:.4} + {:.4} kg",
+                    sep.stage, e.mass.mass_kg, parts.upper_mass_kg, parts.dropped_mass_kg
+                ),
+                time_s: Some(t),
+            });
+        }
+        self.event(&format!("separation_{}", sep.stage), t, y);
+        self.separated.push(Separated {
+            stage: k,
+            time_s: t,
+            state: parts.dropped,
+            motor: self.motor.clone(),
+            burnt_out: self.burnout_done,
+        });
+        self.setup = next;
+        self.phase_index = k + 1;
+        self.motor = next_motor;
+        self.hybrid = self.motor.as_ref().and_then(Motor::hybrid).cloned();
+        self.burnout_done = self.motor.is_none();
+        self.runout_done = self.hybrid.is_none();
+        self.ignition_checked = false;
+        self.deployed = vec![false; next.parachutes.len()];
+        self.scheduled_deploy = vec![None; next.parachutes.len()];
+        self.cds_m2 = 0.0;
+        self.cys_m2 = 0.0;
+        self.arm_separation();
+        let mut state = parts.upper;
+        state.extend(next_states);
+        state
     }
 
     fn six(&self) -> SixDof<'_> {
@@ -290,7 +422,7 @@ impl<'a> Runner<'a> {
             Mode::Rail | Mode::TipOff => Phase::Rail,
             Mode::Descent => Phase::UnderCanopy,
             Mode::Free => {
-                let burning = self.setup.motor.as_ref().is_some_and(|m| {
+                let burning = self.motor.as_ref().is_some_and(|m| {
                     let end = m.scheduled_burnout_time_s().or(self.summary.burnout_time_s);
                     t >= m.ignition_time_s() && end.is_none_or(|tb| t < tb)
                 });
@@ -362,7 +494,10 @@ impl<'a> Runner<'a> {
                 next = x;
             }
         };
-        if let Some(m) = &self.setup.motor {
+        if let Some(at) = self.separation_due_s {
+            consider(at);
+        }
+        if let Some(m) = &self.motor {
             consider(m.ignition_time_s());
             for bp in m.breakpoints_s() {
                 consider(m.ignition_time_s() + bp);
@@ -498,20 +633,23 @@ impl<'a> Runner<'a> {
         margin.is_finite().then_some(margin)
     }
 
-    fn run(mut self) -> Flight {
-        let setup = self.setup;
-        let mut y = setup.initial_state();
+    fn run_inner(mut self) -> (Flight, Vec<Separated>) {
+        let mut setup = self.setup;
+        let (mut t, mut y) = match self.start_state.take() {
+            Some((t0, y0)) => (t0, y0),
+            None => (0.0, setup.initial_state()),
+        };
+        self.last_tracked_s = t;
         let n = y.len();
         let mut scratch = vec![0.0; n];
-        let mut t = 0.0;
         let mut integ = match Integrator::new(setup.integrator, n, setup.settings) {
             Ok(i) => i,
-            Err(e) => return self.finish(t, &y, EndReason::Failed(e.to_string())),
+            Err(e) => return self.finish_staged(t, &y, EndReason::Failed(e.to_string())),
         };
         if self.record {
             let r = self.row(t, &y);
             self.history.push(r);
-            self.next_output_s = setup.output_step_s;
+            self.next_output_s = t + setup.output_step_s;
         }
         self.start_cg_station_m = self.evaluate(t, &y, None).mass.cg_station_m();
         let mut prev_events = self.event_values(t, &y);
@@ -669,6 +807,17 @@ impl<'a> Runner<'a> {
                             }
                         }
                     }
+                    if let Some(SeparationRule::AtAltitude(h)) = self.separation().map(|s| s.rule) {
+                        if self.separation_due_s.is_none() && !self.pending_split && falls(h - agl0, h - agl1) {
+                            let e = integ.locate_event(
+                                |tt, yy| self.agl(tt, yy) - h,
+                                Direction::Rising,
+                                EVENT_TOL_S,
+                                &mut scratch,
+                            );
+                            consider(e.map(|e| e.t), FlightEvent::SeparationAltitude);
+                        }
+                    }
                     if setup.stop_at_ground && falls(agl0, agl1) {
                         let h = integ.locate_event(
                             |tt, yy| self.agl(tt, yy),
@@ -734,6 +883,19 @@ impl<'a> Runner<'a> {
                     prev_events = self.event_values(t, &y);
                 }
             }
+            if self.pending_split {
+                self.pending_split = false;
+                y = self.separate(t, &y);
+                setup = self.setup;
+                self.summary.steps += integ.accepted_steps();
+                self.summary.evaluations += integ.evaluations();
+                scratch = vec![0.0; y.len()];
+                integ = match Integrator::new(setup.integrator, y.len(), setup.settings) {
+                    Ok(i) => i,
+                    Err(e) => break EndReason::Failed(e.to_string()),
+                };
+                prev_events = self.event_values(t, &y);
+            }
             // Resting at the foot of the rail with nothing left to push it: the
             // flight is over (rather than waiting on the rail until the maximum time).
             if self.mode == Mode::Rail && self.burnout_done {
@@ -743,9 +905,14 @@ impl<'a> Runner<'a> {
                 }
             }
         };
-        self.summary.steps = integ.accepted_steps();
-        self.summary.evaluations = integ.evaluations();
-        self.finish(t, &y, reason)
+        self.summary.steps += integ.accepted_steps();
+        self.summary.evaluations += integ.evaluations();
+        self.finish_staged(t, &y, reason)
+    }
+
+    fn finish_staged(mut self, t: f64, y: &[f64], reason: EndReason) -> (Flight, Vec<Separated>) {
+        let separated = std::mem::take(&mut self.separated);
+        (self.finish(t, y, reason), separated)
     }
 
     /// Why the integration diverged on the step that just ended, if it did: a
@@ -846,6 +1013,11 @@ impl<'a> Runner<'a> {
                 return Some(EndReason::Impact);
             }
             FlightEvent::Burnout => self.record_burnout(t, y),
+            FlightEvent::SeparationAltitude => {
+                let delay = self.separation().map_or(0.0, |s| s.delay_s);
+                self.separation_due_s = Some(t + delay);
+                self.pending_split |= delay <= 0.0;
+            }
             FlightEvent::LiquidRunout => {
                 self.runout_done = true;
                 self.summary.liquid_runout_time_s = Some(t);
@@ -876,7 +1048,7 @@ impl<'a> Runner<'a> {
                 m.phase = BurnPhase::Burning;
             }
         }
-        if let Some(m) = &self.setup.motor {
+        if let Some(m) = &self.motor {
             let due = m.scheduled_burnout_time_s().is_some_and(|tb| t >= tb - 1e-12);
             if !self.burnout_done && due {
                 if let Some(Motor::Curve(live)) = &mut self.motor {
@@ -887,6 +1059,10 @@ impl<'a> Runner<'a> {
             changed = true; // thrust kinks and ignition restart the integrator
         }
         changed |= self.deploy_due(t, y);
+        if self.separation_due_s.is_some_and(|at| t >= at - 1e-12) {
+            self.pending_split = true;
+            changed = true;
+        }
         changed
     }
 
@@ -898,6 +1074,10 @@ impl<'a> Runner<'a> {
         self.summary.burnout_altitude_agl_m = Some(e.local.altitude_m - self.setup.pad.geo.altitude_m);
         self.summary.burnout_mach = Some(e.mach);
         self.event(FlightEvent::Burnout.name(), t, y);
+        if let Some(sep) = self.separation().filter(|s| s.rule == SeparationRule::AfterBurnout) {
+            self.separation_due_s = Some(t + sep.delay_s);
+            self.pending_split |= sep.delay_s <= 0.0;
+        }
     }
 
     /// Deploys every parachute whose time has come; returns true if any did.
@@ -943,6 +1123,7 @@ impl<'a> Runner<'a> {
         s.under_canopy_at_end = self.mode == Mode::Descent;
         s.end_reason = reason.describe();
         s.warnings = self.setup.warnings.clone();
+        s.warnings.append(&mut self.stage_warnings);
         let flight_warnings = warnings::flight_warnings(s, &self.tracked);
         s.warnings.extend(flight_warnings);
         if reason == EndReason::Impact {
@@ -981,6 +1162,7 @@ impl<'a> Runner<'a> {
             summary: self.summary,
             end_reason: reason,
             final_state: y.to_vec(),
+            bodies: Vec::new(),
         }
     }
 }

@@ -1,0 +1,376 @@
+//! A staged case as single-body cases: the stack before each separation, the
+//! upper stage after the last, and each dropped stage on its own.
+//!
+//! Stage k (0-based, in `[[stages]]` order) separates from the stack above it.
+//! Before that separation the stack is the upper stage's components and those
+//! of stages k, k+1, ...; it flies stage k's motor, and carries the motors of
+//! the stages above as fixed loaded masses (their mass at ignition, found as
+//! the difference between each body's mass model with and without its motor).
+//! Every body's aerodynamics is estimated from its own components (a coefficient
+//! table or constant coefficients describe one body and are refused with
+//! stages). Stations stay measured from the upper stage's nose tip, so the
+//! bodies share one body frame and the split of the state is a change of the
+//! reference point (`crate::flight::staging`).
+
+use nalgebra::Vector3;
+
+use super::FlightSetup;
+use crate::case::stages::{IgnitionAfter, SeparationTrigger};
+use crate::case::{AeroConfig, Case, MotorConfig, MotorKind, RecoveryConfig};
+use crate::dynamics::models::{MassModel, PropulsionSample};
+use crate::error::{SdpsError, SdpsResult};
+use crate::flight::staging::{Separation, SeparationRule, StagedSetup};
+use crate::vehicle::MassProperties;
+
+/// The single-body cases of a staged case.
+#[derive(Debug, Clone)]
+pub struct StageCases {
+    /// `stack[k]`: the vehicle before the separation of stage k.
+    pub stack: Vec<Case>,
+    /// The upper stage after the last separation.
+    pub upper: Case,
+    /// `dropped[k]`: stage k alone after its separation, with a blunt front
+    /// face at station 0 ([`with_front_face`]).
+    pub dropped: Vec<Case>,
+    /// Where each dropped stage's station 0 lies in the stack's stations, m.
+    pub dropped_origin_m: Vec<f64>,
+}
+
+/// The case reduced to the components whose stage `keep` accepts, with a motor
+/// and a recovery; aerodynamics estimated from the components.
+fn body_case(
+    case: &Case,
+    name: &str,
+    keep: impl Fn(Option<&str>) -> bool,
+    motor: &MotorConfig,
+    recovery: RecoveryConfig,
+) -> Case {
+    let mut out = case.clone();
+    out.name = name.to_string();
+    out.stages.clear();
+    out.vehicle.components.retain(|c| keep(c.stage.as_deref()));
+    for c in &mut out.vehicle.components {
+        c.stage = None;
+    }
+    out.vehicle.length_m = None;
+    out.motor = motor.clone();
+    // Absolute ignition times are set when the flight reaches the separation.
+    out.motor.ignition_after = IgnitionAfter::Launch;
+    out.recovery = recovery;
+    out.aerodynamics = AeroConfig {
+        scale: case.aerodynamics.scale,
+        estimate_altitude_m: case.aerodynamics.estimate_altitude_m,
+        ..AeroConfig::default()
+    };
+    out.montecarlo = None;
+    out
+}
+
+/// Checks the `[[stages]]` of a case: unique names, each with components,
+/// the components' `stage`, the separation's keys, and each body's motor and
+/// recovery as the single-body checks see them.
+pub fn validate_stages(case: &Case) -> SdpsResult<()> {
+    use crate::error::{require_non_negative, require_positive};
+    let names: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
+    for (i, st) in case.stages.iter().enumerate() {
+        let key = format!("stages[{i}]");
+        if st.name.trim().is_empty() {
+            return Err(SdpsError::Config(format!("{key}.name: expected a non-empty name")));
+        }
+        if names[..i].contains(&st.name.as_str()) {
+            return Err(SdpsError::invalid(
+                format!("{key}.name"),
+                &st.name,
+                "a name no other stage has",
+            ));
+        }
+        if !case
+            .vehicle
+            .components
+            .iter()
+            .any(|c| c.stage.as_deref() == Some(st.name.as_str()))
+        {
+            return Err(SdpsError::Config(format!(
+                "{key}: stage {:?} has no components: give its components stage = {:?}",
+                st.name, st.name
+            )));
+        }
+        let s = &st.separation;
+        require_non_negative(&format!("{key}.separation.delay_s"), s.delay_s)?;
+        require_non_negative(&format!("{key}.separation.impulse_n_s"), s.impulse_n_s)?;
+        match s.trigger {
+            SeparationTrigger::Time => require_non_negative(
+                &format!("{key}.separation.time_s"),
+                s.time_s.ok_or_else(|| {
+                    SdpsError::Config(format!("{key}.separation.time_s: missing: trigger = \"time\" needs it"))
+                })?,
+            )
+            .map(|_| ())?,
+            SeparationTrigger::Altitude => require_positive(
+                &format!("{key}.separation.altitude_m"),
+                s.altitude_m.ok_or_else(|| {
+                    SdpsError::Config(format!(
+                        "{key}.separation.altitude_m: missing: trigger = \"altitude\" needs it"
+                    ))
+                })?,
+            )
+            .map(|_| ())?,
+            SeparationTrigger::Burnout if st.motor.kind == MotorKind::None => {
+                return Err(SdpsError::Config(format!(
+                    "{key}.separation.trigger: \"burnout\" needs a motor in the stage"
+                )))
+            }
+            SeparationTrigger::Burnout => {}
+        }
+        if i == 0 && st.motor.ignition_after == IgnitionAfter::Separation {
+            return Err(SdpsError::invalid(
+                format!("{key}.motor.ignition_after"),
+                "separation",
+                "\"launch\": the first stage has no stage below it",
+            ));
+        }
+    }
+    for c in &case.vehicle.components {
+        if let Some(stage) = &c.stage {
+            if !names.contains(&stage.as_str()) {
+                return Err(SdpsError::invalid(
+                    format!("vehicle.components.{}.stage", c.name),
+                    stage,
+                    format!("one of the [[stages]] names ({})", names.join(", ")),
+                ));
+            }
+        }
+    }
+    if names.is_empty() && case.motor.ignition_after == IgnitionAfter::Separation {
+        return Err(SdpsError::invalid(
+            "motor.ignition_after",
+            "separation",
+            "\"launch\": the case has no [[stages]] to separate",
+        ));
+    }
+    if names.is_empty() {
+        return Ok(());
+    }
+    // Each body as the single-body checks see it, its keys named as in the staged case.
+    let cases = stage_cases(case)?;
+    for (i, c) in cases.dropped.iter().enumerate() {
+        c.validate()
+            .map_err(|e| rename(e, "motor", &format!("stages[{i}].motor")))?;
+    }
+    cases.upper.validate()?;
+    Ok(())
+}
+
+/// An error of a derived case with its key path as the staged case spells it.
+fn rename(e: SdpsError, from: &str, to: &str) -> SdpsError {
+    match e {
+        SdpsError::InvalidValue { field, value, expected } if field.starts_with(from) => SdpsError::InvalidValue {
+            field: format!("{to}{}", &field[from.len()..]),
+            value,
+            expected,
+        },
+        SdpsError::Config(m) if m.starts_with(from) => SdpsError::Config(format!("{to}{}", &m[from.len()..])),
+        other => other,
+    }
+}
+
+/// The single-body cases of a case with `[[stages]]` (checked: names, the
+/// components' stages and the aerodynamics).
+pub fn stage_cases(case: &Case) -> SdpsResult<StageCases> {
+    let names: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
+    let a = &case.aerodynamics;
+    if a.table.is_some() || a.power_on_table.is_some() || a.geometry.is_some() || a.cd.is_some() {
+        return Err(SdpsError::Config(
+            "aerodynamics: a staged case estimates each body's aerodynamics from its components; \
+             a table, a geometry or constant coefficients describe one body only"
+                .into(),
+        ));
+    }
+    let stack = (0..names.len())
+        .map(|k| {
+            let keep = |s: Option<&str>| s.is_none_or(|s| names[k..].contains(&s));
+            let name = format!("{} (stack, stage {})", case.name, names[k]);
+            let mut c = body_case(case, &name, keep, &case.stages[k].motor, RecoveryConfig::default());
+            // Propellant held by components belongs to the motor of its own stage: the
+            // other stages' is in their loaded motors (below).
+            let own = |st: &Option<String>| st.as_deref() == Some(names[k]);
+            let stages_of: Vec<Option<String>> = case
+                .vehicle
+                .components
+                .iter()
+                .filter(|x| keep(x.stage.as_deref()))
+                .map(|x| x.stage.clone())
+                .collect();
+            let mut i = 0;
+            c.vehicle.components.retain(|x| {
+                let ok = !is_propellant(x) || own(&stages_of[i]);
+                i += 1;
+                ok
+            });
+            c
+        })
+        .collect();
+    let upper = body_case(case, &case.name, |s| s.is_none(), &case.motor, case.recovery.clone());
+    let mut dropped = Vec::new();
+    let mut dropped_origin_m = Vec::new();
+    for st in &case.stages {
+        let keep = |s: Option<&str>| s == Some(st.name.as_str());
+        let (c, origin) = with_front_face(body_case(case, &st.name, keep, &st.motor, st.recovery.clone()))?;
+        dropped.push(c);
+        dropped_origin_m.push(origin);
+    }
+    Ok(StageCases {
+        stack,
+        upper,
+        dropped,
+        dropped_origin_m,
+    })
+}
+
+/// Length of the blunt front face given to a dropped stage, in its diameters.
+const FRONT_FACE_CALIBRES: f64 = 0.01;
+
+/// A dropped stage begins with a body tube (or a transition), not a nose: the
+/// estimator is given its blunt front as a conical nose 1 % of a diameter long
+/// (a cone of 89.4 deg half-angle: pressure drag ~0.8 on the frontal area, as
+/// the stagnation drag of a blunt face, Hoerner 1965 ch. 3) and without mass.
+/// Stations are moved so that the face is at 0; returns the case and where its
+/// origin lies in the stack's stations, m.
+fn with_front_face(mut c: Case) -> SdpsResult<(Case, f64)> {
+    use crate::case::vehicle::{ComponentConfig, ComponentShape};
+    let outer = |x: &&ComponentConfig| matches!(x.shape, ComponentShape::Tube | ComponentShape::Transition);
+    let front = c
+        .vehicle
+        .components
+        .iter()
+        .filter(outer)
+        .min_by(|a, b| a.position_m.total_cmp(&b.position_m))
+        .ok_or_else(|| SdpsError::Config(format!("stages: {}: the stage has no body tube or transition", c.name)))?;
+    let diameter = front
+        .fore_diameter_m
+        .or(front.outer_diameter_m)
+        .ok_or_else(|| SdpsError::Config(format!("stages: {}: its front piece has no diameter", front.name)))?;
+    let length = FRONT_FACE_CALIBRES * diameter;
+    let origin = front.position_m - length;
+    for x in &mut c.vehicle.components {
+        x.position_m -= origin;
+    }
+    for key in [&mut c.motor.propellant_cg_station_m, &mut c.motor.nozzle_exit_station_m] {
+        if let Some(v) = key.as_mut() {
+            *v -= origin;
+        }
+    }
+    let mut face = c.vehicle.components[0].clone();
+    face.name = format!("{}_front_face", c.name);
+    face.shape = ComponentShape::Conical;
+    face.position_m = 0.0;
+    face.length_m = Some(length);
+    face.outer_diameter_m = Some(diameter);
+    face.mass_kg = Some(0.0);
+    (
+        face.wall_m,
+        face.inner_diameter_m,
+        face.fore_diameter_m,
+        face.aft_diameter_m,
+        face.material,
+    ) = (None, None, None, None, None);
+    (face.finish, face.roughness_m, face.cd_override, face.density_kg_m3) = (None, None, None, None);
+    c.vehicle.components.insert(0, face);
+    Ok((c, origin))
+}
+
+fn is_propellant(c: &crate::case::vehicle::ComponentConfig) -> bool {
+    use crate::case::vehicle::ComponentShape;
+    matches!(c.shape, ComponentShape::FuelGrain | ComponentShape::OxidizerTank)
+}
+
+/// A body's loaded motor: its mass model at ignition less the same body
+/// without a motor (mass, CG and inertia about that CG; propellant held by
+/// components counts as the motor's).
+fn loaded_motor(body: &Case) -> SdpsResult<MassProperties> {
+    if body.motor.kind == MotorKind::None {
+        return Ok(MassProperties::default());
+    }
+    let with = super::mass(body)?;
+    let sample = match super::motor(body)? {
+        Some(m) => m.ignition_sample(),
+        None => PropulsionSample::default(),
+    };
+    let loaded = with.mass_at(0.0, &[], &sample);
+    let mut empty_case = body.clone();
+    empty_case.motor = MotorConfig::default();
+    empty_case.vehicle.components.retain(|c| !is_propellant(c));
+    let empty = super::mass(&empty_case)?.mass_at(0.0, &[], &PropulsionSample::default());
+    let m = loaded.mass_kg - empty.mass_kg;
+    if m <= 0.0 {
+        return Ok(MassProperties::default());
+    }
+    let cg = (loaded.mass_kg * loaded.cg_body_m - empty.mass_kg * empty.cg_body_m) / m;
+    // Inertias about the common origin, differenced, then moved to the motor's CG.
+    let about_origin =
+        |mass: f64, c: Vector3<f64>, i: nalgebra::Matrix3<f64>| i + crate::vehicle::mass::parallel_axis_kg_m2(mass, &c);
+    let i0 = about_origin(loaded.mass_kg, loaded.cg_body_m, loaded.inertia_kg_m2)
+        - about_origin(empty.mass_kg, empty.cg_body_m, empty.inertia_kg_m2);
+    let inertia = i0 - crate::vehicle::mass::parallel_axis_kg_m2(m, &cg);
+    Ok(MassProperties::new(m, cg, inertia))
+}
+
+/// The flight setups of a staged case.
+pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
+    let cases = stage_cases(case)?;
+    let n = case.stages.len();
+    // The unlit motors each stack carries: those of the stages above and the upper stage's.
+    let mut unlit: Vec<MassProperties> = Vec::with_capacity(n + 1);
+    for k in 0..n {
+        unlit.push(loaded_motor(&cases.dropped[k])?);
+    }
+    unlit.push(loaded_motor(&cases.upper)?);
+    let mut phases = Vec::with_capacity(n + 1);
+    for (k, stack) in cases.stack.iter().enumerate() {
+        let mut mass = super::mass(stack)?;
+        for motor in &unlit[k + 1..] {
+            mass.dry = mass.dry + *motor;
+        }
+        let mut setup = FlightSetup::from_case(stack)?;
+        setup.mass = Box::new(mass);
+        phases.push(setup);
+    }
+    phases.push(FlightSetup::from_case(&cases.upper)?);
+    let mut dropped = Vec::with_capacity(n);
+    for c in &cases.dropped {
+        dropped.push(FlightSetup::from_case(c)?);
+    }
+    let separations = case
+        .stages
+        .iter()
+        .map(|st| Separation {
+            stage: st.name.clone(),
+            rule: match st.separation.trigger {
+                SeparationTrigger::Burnout => SeparationRule::AfterBurnout,
+                SeparationTrigger::Time => SeparationRule::AtTime(st.separation.time_s.unwrap_or(0.0)),
+                SeparationTrigger::Altitude => SeparationRule::AtAltitude(st.separation.altitude_m.unwrap_or(0.0)),
+            },
+            delay_s: st.separation.delay_s,
+            impulse_n_s: st.separation.impulse_n_s,
+        })
+        .collect();
+    // The motor of each phase after a separation: lit relative to it or to the launch.
+    let motors_after: Vec<&MotorConfig> = case
+        .stages
+        .iter()
+        .skip(1)
+        .map(|s| &s.motor)
+        .chain([&case.motor])
+        .collect();
+    let ignite_after_separation = motors_after
+        .iter()
+        .map(|m| (m.ignition_after == IgnitionAfter::Separation).then_some(m.ignition_time_s))
+        .collect();
+    Ok(StagedSetup {
+        phases,
+        dropped,
+        dropped_origin_m: cases.dropped_origin_m,
+        separations,
+        ignite_after_separation,
+    })
+}
