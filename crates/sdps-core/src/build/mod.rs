@@ -21,7 +21,10 @@ use crate::case::*;
 use crate::dynamics::earth_frame::EarthFrame;
 use crate::dynamics::eom::{DynamicsOptions, Environment};
 use crate::env::earth::{EarthShape, WGS84_OMEGA_RAD_S};
-use crate::env::{Atmosphere, Gravity, LaunchDayOffsets, Sounding, StandardAtmosphere, Wind, WindProfile};
+use crate::env::{
+    Atmosphere, Disturbances, Gravity, LaunchDayOffsets, Sounding, StandardAtmosphere, TurbulenceField, TurbulenceSpec,
+    Wind, WindProfile,
+};
 use crate::error::{SdpsError, SdpsResult};
 use crate::flight::history::PadFrame;
 use crate::flight::hybrid::HybridPropulsion;
@@ -231,7 +234,17 @@ pub fn environment(case: &Case) -> SdpsResult<Environment> {
     })?;
     let mut atmosphere = Atmosphere::Standard(standard);
     let w = &e.wind;
-    let wind = if let Some(file) = &w.sounding {
+    let wind = if let Some(weather) = &e.weather {
+        let sounding = weather_sounding(case, weather)?;
+        if let Some(tab) = sounding.atmosphere {
+            atmosphere = Atmosphere::Tabulated(tab);
+        }
+        Wind::Profile(
+            sounding
+                .wind
+                .scaled_and_turned(weather.wind_scale, weather.wind_rotation_deg),
+        )
+    } else if let Some(file) = &w.sounding {
         let sounding = Sounding::from_csv_path(&case.resolve(file))?;
         if let Some(tab) = sounding.atmosphere {
             atmosphere = Atmosphere::Tabulated(tab);
@@ -252,6 +265,10 @@ pub fn environment(case: &Case) -> SdpsResult<Environment> {
         Wind::constant(speed, from)?
     } else {
         Wind::Calm
+    };
+    let wind = match &e.turbulence {
+        None => wind,
+        Some(t) => disturbed_wind(wind, t, case.launch.elevation_m)?,
     };
     let omega = if e.earth_rotation { WGS84_OMEGA_RAD_S } else { 0.0 };
     let (earth, shape) = match e.earth {
@@ -285,6 +302,50 @@ pub fn environment(case: &Case) -> SdpsResult<Environment> {
             omega_rad_s: earth.omega_rad_s(),
         },
         earth,
+    })
+}
+
+/// The profile a weather section flies: `profiles[member]`, written by the
+/// Python package from the weather file (the core does not read netCDF or GRIB).
+fn weather_sounding(case: &Case, weather: &WeatherConfig) -> SdpsResult<Sounding> {
+    if weather.profiles.is_empty() {
+        return Err(SdpsError::Config(format!(
+            "environment.weather.file = \"{}\": a weather file is read by the Python package \
+             (`sdps run`, `sdps.load_case`), which lists its profiles in environment.weather.profiles; \
+             without them fly a profile from `sdps weather FILE -o profile.csv` as environment.wind.sounding",
+            weather.file
+        )));
+    }
+    let n = weather.profiles.len();
+    let member = weather.member.unwrap_or(0.0);
+    let index = member.floor();
+    if !(index >= 0.0 && (index as usize) < n) {
+        return Err(SdpsError::invalid(
+            "environment.weather.member",
+            member,
+            format!("an index from 0 to below {n} (the number of profiles)"),
+        ));
+    }
+    Sounding::from_csv_path(&case.resolve(&weather.profiles[index as usize]))
+}
+
+/// The mean wind with the case's turbulence and gust added. The field is drawn
+/// from `environment.turbulence.seed`; a Monte Carlo sample draws it again from
+/// its own stream ([`crate::montecarlo::Plan`]).
+fn disturbed_wind(mean: Wind, t: &crate::env::TurbulenceConfig, ground_m: f64) -> SdpsResult<Wind> {
+    use crate::env::turbulence::{Gust, W20_HEIGHT_M};
+    let w20 = {
+        let v = mean.velocity_ned(ground_m + W20_HEIGHT_M);
+        (v.x * v.x + v.y * v.y).sqrt()
+    };
+    let spec = TurbulenceSpec::from_config(t, ground_m, w20)?;
+    let gust = t.gust.as_ref().map(|g| Gust::from_config(g, ground_m)).transpose()?;
+    let turbulence = spec
+        .random
+        .then(|| TurbulenceField::generate(spec, &mut TurbulenceField::rng_for_seed(t.seed)));
+    Ok(Wind::Disturbed {
+        mean: Box::new(mean),
+        disturbances: Box::new(Disturbances { turbulence, gust }),
     })
 }
 

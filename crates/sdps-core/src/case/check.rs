@@ -94,6 +94,18 @@ impl Case {
             require_in_range("environment.sphere_radius_m", r, 6.0e6, 6.5e6, "m")?;
         }
         let w = &e.wind;
+        if let Some(weather) = &e.weather {
+            if *w != WindConfig::default() {
+                return Err(SdpsError::Config(
+                    "environment.weather gives the wind: remove the environment.wind keys".into(),
+                ));
+            }
+            if let Some(m) = weather.member {
+                require_in_range("environment.weather.member", m, 0.0, 1e6, "")?;
+            }
+            require_in_range("environment.weather.wind_scale", weather.wind_scale, 0.0, 10.0, "")?;
+            require_finite("environment.weather.wind_rotation_deg", weather.wind_rotation_deg)?;
+        }
         let models = [w.profile.is_some(), w.sounding.is_some(), w.exponent.is_some()];
         if models.iter().filter(|&&m| m).count() > 1 {
             return Err(SdpsError::Config(

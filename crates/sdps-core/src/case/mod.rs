@@ -159,6 +159,52 @@ pub struct EnvironmentConfig {
     pub sphere_radius_m: Option<f64>,
     #[serde(default)]
     pub wind: WindConfig,
+    /// A weather file for the wind and the atmosphere (instead of `wind`).
+    #[serde(default)]
+    pub weather: Option<WeatherConfig>,
+    /// Dryden turbulence and a 1-cosine gust added to the wind.
+    #[serde(default)]
+    pub turbulence: Option<crate::env::TurbulenceConfig>,
+}
+
+/// A weather file: an ERA5 or GFS reanalysis or forecast (netCDF, GRIB) or a
+/// radiosonde ascent (University of Wyoming or IGRA text). The Python package
+/// (`sdps run`, `sdps.load_case`) reads it, interpolates it to the launch site
+/// (bilinear) and time (linear) and writes the profile CSVs listed in
+/// `profiles`; the core flies profile `member` as a sounding (wind,
+/// temperature, pressure; the US 1976 atmosphere continued above its top).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WeatherConfig {
+    /// The weather file (relative to the case file).
+    pub file: String,
+    /// Launch time, ISO 8601 UTC ("2020-02-22T13:00:00Z"); default: the file's only time.
+    #[serde(default)]
+    pub time: Option<String>,
+    /// An ensemble of profiles for Monte Carlo: "members" (every member of a
+    /// forecast ensemble at `time`) or "times" (every time of the file, of
+    /// `month` and at `hour_utc` when given: all days of a month of a reanalysis).
+    #[serde(default)]
+    pub ensemble: Option<String>,
+    /// With ensemble = "times": only the times of this month (1 to 12).
+    #[serde(default)]
+    pub month: Option<u32>,
+    /// With ensemble = "times": only the times at this hour, UTC (0 to 23).
+    #[serde(default)]
+    pub hour_utc: Option<u32>,
+    /// The profile CSVs made from the file (written by the Python package).
+    #[serde(default)]
+    pub profiles: Vec<String>,
+    /// Which profile to fly: a 0-based index into `profiles`, floored (so Monte
+    /// Carlo can draw it uniformly from [0, n)); default 0.
+    #[serde(default)]
+    pub member: Option<f64>,
+    /// Multiplies the profile's wind speeds (a perturbation for Monte Carlo).
+    #[serde(default = "one")]
+    pub wind_scale: f64,
+    /// Turns the profile's wind directions clockwise, deg (a perturbation for Monte Carlo).
+    #[serde(default)]
+    pub wind_rotation_deg: f64,
 }
 
 impl Default for EnvironmentConfig {
@@ -170,6 +216,8 @@ impl Default for EnvironmentConfig {
             earth_rotation: true,
             sphere_radius_m: None,
             wind: WindConfig::default(),
+            weather: None,
+            turbulence: None,
         }
     }
 }

@@ -5,12 +5,14 @@ pub mod atmosphere;
 pub mod earth;
 pub mod gravity;
 pub mod sounding;
+pub mod turbulence;
 pub mod wind;
 
 pub use atmosphere::{AirState, LaunchDayOffsets, StandardAtmosphere};
 pub use earth::{EarthShape, Geodetic};
 pub use gravity::{Gravity, GravityModel};
 pub use sounding::{Sounding, TabulatedAtmosphere};
+pub use turbulence::{Disturbances, TurbulenceConfig, TurbulenceField, TurbulenceSpec};
 pub use wind::{Wind, WindProfile};
 
 /// The atmosphere a flight uses: the standard one (optionally with launch-day

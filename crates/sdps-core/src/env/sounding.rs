@@ -10,14 +10,24 @@
 //! 1000,8.5,280
 //! ```
 //!
+//! The wind may instead be given by its components, `wind_east_m_s` and
+//! `wind_north_m_s` (the profile `sdps weather` writes: `altitude_m,
+//! wind_east_m_s, wind_north_m_s, temperature_k, pressure_pa, density_kg_m3`;
+//! a density column is not read, the core computes it from temperature and
+//! pressure). Other columns are ignored.
+//!
 //! Altitudes are geometric, above mean sea level, strictly increasing. When
 //! both `temperature_k` and `pressure_pa` are present on every row they replace
 //! the standard atmosphere: temperature is interpolated linearly and pressure
 //! log-linearly (exact for an isothermal layer, within 1e-4 for 1 km layers of
-//! standard lapse). Outside the sounding the standard atmosphere is used,
-//! shifted to join the sounding continuously at its ends.
+//! standard lapse). Outside the sounding the US 1976 atmosphere continues from
+//! the sounding's end: its lapse rates with the temperature offset of the
+//! end row, and the pressure integrated hydrostatically from the end row's
+//! (the standard layers of a day whose sea-level temperature is shifted by that
+//! offset, scaled to the end pressure), so temperature and pressure are
+//! continuous at the join and the air stays in hydrostatic balance above it.
 
-use super::atmosphere::{AirState, StandardAtmosphere};
+use super::atmosphere::{AirState, StandardAtmosphere, P0_STANDARD_PA, T0_STANDARD_K};
 use super::wind::WindProfile;
 use crate::error::{SdpsError, SdpsResult};
 use std::path::Path;
@@ -29,10 +39,11 @@ pub struct TabulatedAtmosphere {
     altitude_msl_m: Vec<f64>,
     temperature_k: Vec<f64>,
     ln_pressure: Vec<f64>,
-    standard: StandardAtmosphere,
-    // Offsets that join the standard atmosphere to the table's ends.
-    below: (f64, f64),
-    above: (f64, f64),
+    // The US 1976 layers continued beyond the table's ends: a day whose
+    // temperature is shifted by the end's offset, with its pressure scaled to
+    // the end's (a constant factor keeps dp/dz = -rho g).
+    below: (StandardAtmosphere, f64),
+    above: (StandardAtmosphere, f64),
 }
 
 impl TabulatedAtmosphere {
@@ -69,9 +80,17 @@ impl TabulatedAtmosphere {
             }
         }
         let standard = StandardAtmosphere::standard();
-        let join = |alt: f64, t: f64, p: f64| {
-            let s = standard.at_unchecked(alt);
-            (t - s.temperature_k, p / s.pressure_pa)
+        let join = |alt: f64, t: f64, p: f64| -> SdpsResult<(StandardAtmosphere, f64)> {
+            let offset = t - standard.at_unchecked(alt).temperature_k;
+            let shifted = StandardAtmosphere::with_sea_level(T0_STANDARD_K + offset, P0_STANDARD_PA).map_err(|_| {
+                SdpsError::invalid(
+                    format!("{field} temperature_k at {alt} m"),
+                    t,
+                    "a temperature within 100 K of the US 1976 atmosphere there",
+                )
+            })?;
+            let ratio = p / shifted.at_unchecked(alt).pressure_pa;
+            Ok((shifted, ratio))
         };
         let first = rows[0];
         let last = rows[rows.len() - 1];
@@ -79,9 +98,8 @@ impl TabulatedAtmosphere {
             altitude_msl_m: rows.iter().map(|r| r.0).collect(),
             temperature_k: rows.iter().map(|r| r.1).collect(),
             ln_pressure: rows.iter().map(|r| r.2.ln()).collect(),
-            below: join(first.0, first.1, first.2),
-            above: join(last.0, last.1, last.2),
-            standard,
+            below: join(first.0, first.1, first.2)?,
+            above: join(last.0, last.1, last.2)?,
         })
     }
 
@@ -89,15 +107,15 @@ impl TabulatedAtmosphere {
     pub fn at_unchecked(&self, altitude_msl_m: f64) -> AirState {
         let z = &self.altitude_msl_m;
         let n = z.len();
-        let shifted = |(dt, pr): (f64, f64)| {
-            let s = self.standard.at_unchecked(altitude_msl_m);
-            AirState::from_temperature_pressure(s.temperature_k + dt, s.pressure_pa * pr)
+        let continued = |(atm, ratio): &(StandardAtmosphere, f64)| {
+            let s = atm.at_unchecked(altitude_msl_m);
+            AirState::from_temperature_pressure(s.temperature_k, s.pressure_pa * ratio)
         };
         if altitude_msl_m <= z[0] {
-            return shifted(self.below);
+            return continued(&self.below);
         }
         if altitude_msl_m >= z[n - 1] {
-            return shifted(self.above);
+            return continued(&self.above);
         }
         let i = z.partition_point(|&v| v <= altitude_msl_m) - 1;
         let f = (altitude_msl_m - z[i]) / (z[i + 1] - z[i]);
@@ -130,8 +148,14 @@ impl Sounding {
             .headers()
             .map_err(|e| SdpsError::file(path, Some(1), format!("cannot read the header: {e}")))?
             .clone();
-        let col = |name: &str| headers.iter().position(|h| h.eq_ignore_ascii_case(name));
-        let required = ["altitude_m", "speed_m_s", "from_deg"];
+        let col = |name: &str| headers.iter().position(|h| h.trim().eq_ignore_ascii_case(name));
+        // Wind by components (the profile of `sdps weather`) or by speed and direction.
+        let components = col("wind_east_m_s").zip(col("wind_north_m_s"));
+        let required: [&str; 3] = if components.is_some() {
+            ["altitude_m", "wind_east_m_s", "wind_north_m_s"]
+        } else {
+            ["altitude_m", "speed_m_s", "from_deg"]
+        };
         let mut idx = [0usize; 3];
         for (k, name) in required.iter().enumerate() {
             idx[k] = col(name).ok_or_else(|| {
@@ -139,7 +163,8 @@ impl Sounding {
                     path,
                     Some(1),
                     format!(
-                        "missing column '{name}'; expected a header altitude_m,speed_m_s,from_deg[,temperature_k,pressure_pa], found '{}'",
+                        "missing column '{name}'; expected a header altitude_m,speed_m_s,from_deg[,temperature_k,pressure_pa] \
+                         or altitude_m,wind_east_m_s,wind_north_m_s[,temperature_k,pressure_pa], found '{}'",
                         headers.iter().collect::<Vec<_>>().join(",")
                     ),
                 )
@@ -171,8 +196,13 @@ impl Sounding {
                 }
             };
             let alt = num(idx[0], "altitude_m")?;
-            let speed = num(idx[1], "speed_m_s")?;
-            let from = num(idx[2], "from_deg")?;
+            let (speed, from) = if components.is_some() {
+                let east = num(idx[1], "wind_east_m_s")?;
+                let north = num(idx[2], "wind_north_m_s")?;
+                super::wind::speed_and_from_direction(&nalgebra::Vector3::new(north, east, 0.0))
+            } else {
+                (num(idx[1], "speed_m_s")?, num(idx[2], "from_deg")?)
+            };
             if speed < 0.0 {
                 return Err(SdpsError::file(
                     path,

@@ -10,6 +10,7 @@
 //! wrong quadrant when the direction crosses north). Outside the tabulated
 //! altitudes the nearest end value is held.
 
+use super::turbulence::Disturbances;
 use crate::error::{require_finite, require_non_negative, require_positive, SdpsError, SdpsResult};
 use nalgebra::Vector3;
 
@@ -92,6 +93,20 @@ impl WindProfile {
         )
     }
 
+    /// The profile with its speeds multiplied by `speed_scale` and its directions
+    /// turned clockwise (seen from above) by `rotation_deg`: a perturbation of a
+    /// measured or forecast profile. (n, e) -> (n cos t - e sin t, n sin t + e cos t).
+    pub fn scaled_and_turned(&self, speed_scale: f64, rotation_deg: f64) -> Self {
+        let (s, c) = rotation_deg.to_radians().sin_cos();
+        let mut out = self.clone();
+        for (n, e) in out.north_m_s.iter_mut().zip(out.east_m_s.iter_mut()) {
+            let (n0, e0) = (*n, *e);
+            *n = speed_scale * (n0 * c - e0 * s);
+            *e = speed_scale * (n0 * s + e0 * c);
+        }
+        out
+    }
+
     /// The tabulated altitudes, m MSL.
     pub fn altitudes_msl_m(&self) -> &[f64] {
         &self.altitude_msl_m
@@ -117,6 +132,12 @@ pub enum Wind {
         exponent: f64,
         from_deg: f64,
         ground_elevation_m: f64,
+    },
+    /// A mean wind with turbulence and/or a discrete gust added
+    /// (see [`super::turbulence`]).
+    Disturbed {
+        mean: Box<Wind>,
+        disturbances: Box<Disturbances>,
     },
 }
 
@@ -175,6 +196,17 @@ impl Wind {
                 let speed = reference_speed_m_s * (h / reference_height_m).powf(*exponent);
                 wind_from_direction_ned(speed, *from_deg)
             }
+            Wind::Disturbed { mean, disturbances } => {
+                mean.velocity_ned(altitude_msl_m) + disturbances.at(altitude_msl_m)
+            }
+        }
+    }
+
+    /// Draws the turbulence again from another stream (a Monte Carlo sample's);
+    /// a wind without turbulence is unchanged.
+    pub fn redraw_turbulence(&mut self, rng: &mut rand_chacha::ChaCha8Rng) {
+        if let Wind::Disturbed { disturbances, .. } = self {
+            disturbances.redraw(rng);
         }
     }
 }

@@ -316,7 +316,12 @@ impl Plan {
             summary: None,
         };
         let setup = match self.setup_for(&result.draw) {
-            Ok(s) => s,
+            Ok(mut s) => {
+                if let Source::Random { seed, .. } = &self.source {
+                    s.env.wind.redraw_turbulence(&mut turbulence_rng(*seed, index));
+                }
+                s
+            }
             Err(e) => {
                 result.status = Status::InvalidInput;
                 result.reason = e.to_string();
@@ -394,6 +399,16 @@ impl Plan {
             .map_err(|e| SdpsError::Config(format!("threads = {threads}: cannot start the thread pool: {e}")))?;
         Ok(pool.install(|| indices.par_iter().map(|&i| self.run_sample(i)).collect()))
     }
+}
+
+/// The stream a sample's turbulence field is drawn from: the sample's own
+/// stream (seed, index) from word 2^40 on, far past the few draws of its
+/// inputs and failures, so the field is a pure function of (seed, index) and
+/// adding turbulence to a case changes none of its other draws.
+pub fn turbulence_rng(seed: u64, index: u64) -> rand_chacha::ChaCha8Rng {
+    let mut rng = sample_rng(seed, index);
+    rng.set_word_pos(1u128 << 40);
+    rng
 }
 
 /// Applies the motor failures of a sample: a motor that does not ignite gives no
