@@ -42,7 +42,7 @@ def load_case(case: CaseLike, base_dir: str | os.PathLike | None = None) -> "_co
             text = json.dumps(case, allow_nan=False)
         except (TypeError, ValueError) as exc:
             raise _core.InputError(f"the case dict cannot be read: {exc}") from exc
-        return _core.load_case_json(text, str(base_dir if base_dir is not None else Path.cwd()))
+        return _with_weather(_core.load_case_json(text, str(base_dir if base_dir is not None else Path.cwd())))
     path = Path(case)
     if not path.exists():
         raise _core.InputError(f"case file {str(path)!r} does not exist")
@@ -55,7 +55,14 @@ def load_case(case: CaseLike, base_dir: str | os.PathLike | None = None) -> "_co
         for note in imported.notes:
             warnings.warn(note, OrkImportWarning, stacklevel=2)
         return load_case(imported.case, base_dir=path.parent)
-    return _core.load_case_file(str(path))
+    return _with_weather(_core.load_case_file(str(path)))
+
+
+def _with_weather(case: "_core.Case") -> "_core.Case":
+    """Reads the weather file an [environment.weather] section names into its profiles (sdps.weather.case)."""
+    from sdps.weather.case import prepare_loaded
+
+    return prepare_loaded(case)
 
 
 def case_schema() -> dict:

@@ -4,6 +4,6 @@ Each module defines ``register(subparsers)``, which adds its parser and sets
 ``func`` to a function taking the parsed arguments and returning an exit code.
 """
 
-from sdps.commands import aero, atmosphere, import_ork, montecarlo, motor, motors, plot, run, schema, sweep, vehicle
+from sdps.commands import aero, atmosphere, import_ork, montecarlo, motor, motors, plot, run, schema, sweep, vehicle, weather
 
-MODULES = [run, import_ork, plot, vehicle, aero, motor, motors, montecarlo, sweep, schema, atmosphere]
+MODULES = [run, import_ork, plot, vehicle, aero, motor, motors, montecarlo, sweep, schema, atmosphere, weather]

@@ -241,3 +241,39 @@ impl Sounding {
         Ok(Sounding { wind, atmosphere })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::atmosphere::{geopotential_from_geometric_m, G0_M_S2};
+
+    #[test]
+    fn above_and_below_the_table_the_air_stays_hydrostatic_and_continuous() {
+        // A warm table (+12 K on the standard day) ending at 2 km with its own pressure.
+        let rows = [(400.0, 295.0, 96_500.0), (2_000.0, 283.0, 80_100.0)];
+        let atm = TabulatedAtmosphere::new("t", &rows).unwrap();
+        // Continuous at the ends (within rounding).
+        for (z, t, p) in rows {
+            let s = atm.at_unchecked(z);
+            assert!((s.temperature_k - t).abs() < 1e-9 && (s.pressure_pa / p - 1.0).abs() < 1e-12);
+        }
+        // dp/dH = -rho g0 in geopotential H (US 1976 Eq. 33's hydrostatics), by central
+        // differences over 1 m: the truncation error is below 1e-8 relative.
+        for z in [100.0, 3_000.0, 15_000.0, 40_000.0] {
+            let (a, b) = (atm.at_unchecked(z - 0.5), atm.at_unchecked(z + 0.5));
+            let dh = geopotential_from_geometric_m(z + 0.5) - geopotential_from_geometric_m(z - 0.5);
+            let dp_dh = (b.pressure_pa - a.pressure_pa) / dh;
+            let rho = atm.at_unchecked(z).density_kg_m3;
+            assert!(
+                (dp_dh / (-rho * G0_M_S2) - 1.0).abs() < 1e-6,
+                "at {z} m: {dp_dh} vs {}",
+                -rho * G0_M_S2
+            );
+        }
+        // Above the top the temperature keeps the table's offset from the standard day.
+        let std = StandardAtmosphere::standard();
+        let offset = 283.0 - std.at_unchecked(2_000.0).temperature_k;
+        let t10 = atm.at_unchecked(10_000.0).temperature_k;
+        assert!((t10 - std.at_unchecked(10_000.0).temperature_k - offset).abs() < 1e-9);
+    }
+}

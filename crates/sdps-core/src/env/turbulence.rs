@@ -9,7 +9,11 @@
 //! function of altitude alone: one realisation, drawn before the flight from the
 //! case's seed, of three velocity components against height. The vertical
 //! component is the longitudinal one along that path and the two horizontal
-//! ones are lateral (MIL-F-8785C 3.7.2.1, spatial frequency Omega in rad/m):
+//! ones are lateral (MIL-F-8785C 3.7.2.1, spatial frequency Omega in rad/m).
+//! The vertical one is generated only on request (`vertical = true`): it changes
+//! the airspeed of a climbing rocket, not its angle of attack, and in a field
+//! frozen in altitude a canopy would hover for ever wherever an updraft equals
+//! its descent rate.
 //!
 //! - longitudinal (vertical): Phi_w(Omega) = sigma_w^2 (2 L_w / pi) / (1 + (L_w Omega)^2)
 //! - lateral (north, east):   Phi_v(Omega) = sigma_v^2 (L_v / pi) (1 + 3 (L_v Omega)^2) / (1 + (L_v Omega)^2)^2
@@ -140,6 +144,11 @@ pub struct TurbulenceConfig {
     /// Turn the random turbulence off (only the gust, if any).
     #[serde(default)]
     pub gust_only: bool,
+    /// Also the vertical component (off by default: in a field frozen in altitude a
+    /// canopy hovers wherever an updraft equals its descent rate, which real,
+    /// evolving turbulence does not hold it at).
+    #[serde(default)]
+    pub vertical: bool,
 }
 
 /// A discrete 1-cosine gust in altitude.
@@ -181,6 +190,8 @@ pub struct TurbulenceSpec {
     pub ceiling_agl_m: f64,
     /// Whether the random field is generated (false: gust only).
     pub random: bool,
+    /// Whether it has a vertical component.
+    pub vertical: bool,
 }
 
 impl TurbulenceSpec {
@@ -253,6 +264,7 @@ impl TurbulenceSpec {
             ground_elevation_m,
             ceiling_agl_m: ceiling,
             random: !c.gust_only,
+            vertical: c.vertical,
         })
     }
 
@@ -489,7 +501,11 @@ impl TurbulenceField {
                 let p = spec.parameters_at(h);
                 north.push(p.sigma_horizontal_m_s * pn.value());
                 east.push(p.sigma_horizontal_m_s * pe.value());
-                down.push(p.sigma_vertical_m_s * pd.value());
+                down.push(if spec.vertical {
+                    p.sigma_vertical_m_s * pd.value()
+                } else {
+                    0.0
+                });
                 // Step to the next node with the scale length at the midpoint.
                 let mid = spec.parameters_at(h + 0.5 * FIELD_STEP_M);
                 pn.step(FIELD_STEP_M / mid.scale_horizontal_m, rng);
