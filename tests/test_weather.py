@@ -239,3 +239,48 @@ def test_the_weather_command_prints_and_writes_the_profile(tmp_path):
     r = subprocess.run([sys.executable, "-m", "sdps", "weather", str(f), "--site", "47.2"],
                        capture_output=True, text=True)
     assert r.returncode != 0 and "--site" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_monthly_statistics_and_a_times_ensemble(tmp_path):
+    # The synthetic file's three times are all in February: the mean of u at a level is the
+    # mean of the analytic u over the times, its sd the sample sd (ddof 1) of the three.
+    f = synthetic_file(tmp_path / "era5.nc")
+    site = (47.213476, 9.003336)
+    p0 = weather.read_profile(f, site, "2020-02-22T12:00Z")
+    stats = weather.monthly_statistics(f, site, altitudes_agl_m=[0.0], ground_m=float(p0.altitude_m[0]))
+    assert stats["month"].tolist() == [2] and stats["samples"].tolist() == [3]
+    u = np.array([analytic(1000.0, *site, h)[2] for h in (0.0, 1.0, 6.0)])
+    assert stats["east_mean_m_s"].iloc[0] == pytest.approx(u.mean(), rel=1e-9)
+    assert stats["east_sd_m_s"].iloc[0] == pytest.approx(u.std(ddof=1), rel=1e-9)
+    ens = weather.ensemble_profiles(f, site, "times", month=2, hour_utc=13)
+    assert len(ens) == 1 and str(ens[0].time) == "2020-02-22T13:00:00"
+
+
+def test_an_ensemble_case_gives_monte_carlo_a_member_draw(tmp_path, monkeypatch):
+    # [environment.weather] ensemble = "times": one profile per time, and the Monte Carlo
+    # section varies environment.weather.member uniformly over them (a sample input).
+    monkeypatch.setenv("SDPS_WEATHER_CACHE", str(tmp_path / "cache"))
+    f = synthetic_file(tmp_path / "era5.nc")
+    case = {"name": "ens", "launch": {"latitude_deg": 47.213476, "longitude_deg": 9.003336, "elevation_m": 400,
+                                      "rail": {"length_m": 3, "elevation_deg": 85}},
+            "environment": {"weather": {"file": str(f), "ensemble": "times"}},
+            "vehicle": {"reference_diameter_m": 0.05,
+                        "mass": {"mass_kg": 1.5, "cg_station_m": 0.6, "inertia_kg_m2": [0.001, 0.1, 0.1]}},
+            "aerodynamics": {"cd": 0.5, "cn_alpha_per_rad": 10, "cp_station_m": 0.9, "cmq": -100, "cnr": -100},
+            "motor": {"kind": "constant_thrust", "thrust_n": 60.0, "burn_time_s": 2.0, "propellant_mass_kg": 0.1,
+                      "propellant_cg_station_m": 0.8},
+            "montecarlo": {"samples": 4, "seed": 3}}
+    import json
+
+    loaded = sdps.load_case(case)
+    tree = json.loads(loaded.to_json())
+    assert len(tree["environment"]["weather"]["profiles"]) == 3
+    vary = tree["montecarlo"]["vary"]
+    assert vary == [{"key": "environment.weather.member", "dist": "uniform", "low": 0.0, "high": 3.0,
+                     "mean": None, "sd": None, "relative_sd": None}]
+    # Member 2 flies the 18:00 profile: its wind at the pad differs from member 0's.
+    flights = []
+    for m in (0.0, 2.7):
+        tree["environment"]["weather"]["member"] = m
+        flights.append(sdps.simulate(tree).summary["impact_north_m"])
+    assert flights[0] != flights[1]
