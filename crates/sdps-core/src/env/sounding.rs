@@ -42,8 +42,8 @@ pub struct TabulatedAtmosphere {
     // The US 1976 layers continued beyond the table's ends: a day whose
     // temperature is shifted by the end's offset, with its pressure scaled to
     // the end's (a constant factor keeps dp/dz = -rho g).
-    below: (StandardAtmosphere, f64),
-    above: (StandardAtmosphere, f64),
+    below: Box<(StandardAtmosphere, f64)>,
+    above: Box<(StandardAtmosphere, f64)>,
 }
 
 impl TabulatedAtmosphere {
@@ -98,8 +98,8 @@ impl TabulatedAtmosphere {
             altitude_msl_m: rows.iter().map(|r| r.0).collect(),
             temperature_k: rows.iter().map(|r| r.1).collect(),
             ln_pressure: rows.iter().map(|r| r.2.ln()).collect(),
-            below: join(first.0, first.1, first.2)?,
-            above: join(last.0, last.1, last.2)?,
+            below: Box::new(join(first.0, first.1, first.2)?),
+            above: Box::new(join(last.0, last.1, last.2)?),
         })
     }
 
