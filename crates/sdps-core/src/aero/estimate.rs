@@ -12,6 +12,7 @@
 //! `clp`, `cmq`, `cnr`, in the sdps format; and per Mach number the drag by
 //! source, the roll forcing and each component's share ([`MachPoint`]).
 
+use super::estimate_nose::NosePressureDrag;
 use super::fins::{PlanarFins, TubeFins};
 use super::geometry::{AeroGeometry, Segment};
 use super::grid::{ALPHA, MACH, THRUST};
@@ -180,8 +181,8 @@ struct Prepared {
     /// The wetted area of each segment, m^2.
     wet: Vec<f64>,
     nose_base_area: f64,
-    nose_joint_angle: f64,
-    nose_half_angle: f64,
+    /// The nose's pressure drag law (N09 §3.4.3, App. B).
+    nose_pressure: NosePressureDrag,
     base_area: f64,
     exit_area: f64,
     /// The geometry's default roughness height, m.
@@ -350,8 +351,7 @@ impl Prepared {
             buttons,
             wet,
             nose_base_area: area(rn),
-            nose_joint_angle: cone.slope(ln).atan(),
-            nose_half_angle: rn.atan2(ln),
+            nose_pressure: NosePressureDrag::new(g.nose.profile(), ln, rn, cone.slope(ln).atan()),
             base_area: area(last.r1),
             exit_area: PI * g.nozzle_exit_diameter_m.powi(2) / 4.0,
             roughness: g.roughness_m,
@@ -478,7 +478,7 @@ impl Prepared {
         acc.add(
             self.segment_owner[0],
             |d| &mut d.nose_pressure,
-            forebody_pressure_drag(m, self.nose_joint_angle, self.nose_half_angle) * self.nose_base_area / a_ref,
+            self.nose_pressure.cd(m) * self.nose_base_area / a_ref,
         );
         for (i, s) in self.segments.iter().enumerate().skip(1) {
             let (a0, a1) = (PI * s.r0 * s.r0, PI * s.r1 * s.r1);
@@ -728,6 +728,12 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
         }
     }
     let mut notes = vec!["estimated from the geometry (Barrowman / Niskanen 2009 build-up)".to_string()];
+    if let Some(fineness) = p.nose_pressure.extrapolated_fineness() {
+        notes.push(format!(
+            "nose fineness ratio {fineness:.2}: its pressure drag carries Stoney's fineness-3 data \
+             (N09 App. B.3) outside the ratios 2..5 where that extrapolation is reasonable"
+        ));
+    }
     if !geometry.tube_fins.is_empty() && grid.mach.iter().any(|&m| m > 0.8) {
         notes.push(
             "tube fins: Ribner's incompressible ring-airfoil slope at every Mach number (as OpenRocket); \

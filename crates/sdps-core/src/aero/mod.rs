@@ -3,6 +3,7 @@
 //! a table from the vehicle's geometry.
 
 pub mod estimate;
+mod estimate_nose;
 pub mod fins;
 pub mod geometry;
 pub mod grid;
