@@ -50,15 +50,58 @@ def test_simple_model_rocket_apogee_within_two_percent():
 
 
 def test_base_drag_hack_apogee_known_gap():
-    # base-drag-hack-short-wide adds base drag with a flared transition whose drag is overridden
-    # to 0. sdps flies it 1-7 % higher than OpenRocket (drag about 15 % low at Mach 0.27), with
-    # OpenRocket's override semantics (BarrowmanCalculator: the component's friction, pressure and base
-    # drag replaced, the step before it charged upstream, the fineness ratio without it); the rest of
-    # the gap is not found yet
-    # (docs/validation/openrocket-flights.md). The issue's 2 % bar is not met; this holds the gap
-    # where it is, so that a change that widens it is seen.
+    # base-drag-hack-short-wide: a short wide body with a blunt ellipsoid nose (L/d = 0.58) and a
+    # flared tail whose drag is overridden to 0. Its nose's subsonic pressure drag (N09 eq. 3.87, a
+    # fifth of the drag at Mach 0.26) was missing and the flights were 1.4-6.6 % high; with it they
+    # are 0.5-0.8 % low. What remains is the body friction's fineness factor 1 + 1/(2 f_B): N09
+    # eq. 3.85 takes f_B = L/d (sdps), OpenRocket's code L/R, so sdps's body friction is 10 %
+    # (its drag 1.8 %) higher for this short body (test below). 1.5 % holds that, with room for
+    # OpenRocket's 10 % turbulence from an unsaved seed (up to about 1 % in apogee), and fails if
+    # the nose term is lost again.
     for i, d in enumerate(apogee_deviations("base-drag-hack-short-wide"), start=1):
-        assert 0.0 < d < 0.10, f"simulation {i}: apogee {d:+.1%} from OpenRocket's"
+        assert abs(d) < 0.015, f"simulation {i}: apogee {d:+.1%} from OpenRocket's"
+
+
+def stored_steps(design: str, simulation: int) -> pd.DataFrame:
+    """The time series OpenRocket stored inside the design file for one simulation."""
+    from sdps.openrocket.document import read_document
+
+    sim = list(read_document(SHARED / "ork" / f"{design}.ork").iter("simulation"))[simulation - 1]
+    branch = sim.find("flightdata").find("databranch")
+    rows = [[float(x) for x in p.text.split(",")] for p in branch.iter("datapoint")]
+    return pd.DataFrame(rows, columns=branch.get("types").split(","))
+
+
+def test_base_drag_hack_drag_terms_against_openrockets_stored_steps():
+    # OpenRocket stored its drag split (friction, pressure, base; 3 decimals) at every step of the
+    # design's flights. On the ascent of simulation 3 (Estes E12, Mach 0.1-0.26, alpha < 5 deg),
+    # sdps's estimate of the imported design at each step's Mach number:
+    # - pressure (the ellipsoid nose by N09 App. B.3 and eq. 3.87, the rounded fins' edges, the lug)
+    #   within 0.003: OpenRocket's rounding (0.0005) and sdps's table, linear between Mach nodes
+    #   0.1 apart, over the nose's convex rise (up to 0.0013); the nose alone is 0.052 at Mach 0.26;
+    # - base (the step from the body tube to the flare's 0.03 mm fore end) within 0.001;
+    # - friction higher by the fineness factor only (N09 eq. 3.85 with f_B = L/d against
+    #   OpenRocket's L/R: 1.236 against 1.118 on 0.039 of body friction, +0.0046 at Mach 0.26):
+    #   between +0.002 and +0.007.
+    from sdps.openrocket import import_ork
+
+    steps = stored_steps("base-drag-hack-short-wide", 3)
+    steps = steps[(steps["Mach number"] > 0.1) & (steps["Angle of attack"] < np.radians(5.0))
+                  & (steps["Vertical velocity"] > 0)]
+    assert len(steps) > 50
+    imported = import_ork(SHARED / "ork" / "base-drag-hack-short-wide.ork", simulation=3)
+    case = dict(imported.case, aerodynamics={"estimate_altitude_m": float(steps["Altitude"].median())})
+    p = sdps.aero.estimate(case).points
+    mach = steps["Mach number"].to_numpy()
+    ours = lambda *cols: np.interp(mach, p["mach"], sum(p[c] for c in cols))  # noqa: E731
+    pressure = ours("cd_nose_pressure", "cd_transition_pressure", "cd_fin_pressure", "cd_protuberance")
+    d_pressure = pressure - steps["Pressure drag coefficient"].to_numpy()
+    d_base = ours("cd_base_power_off") - steps["Base drag coefficient"].to_numpy()
+    d_friction = ours("cd_friction") - steps["Friction drag coefficient"].to_numpy()
+    assert np.abs(d_pressure).max() < 0.003, f"pressure: {d_pressure.min():+.4f} .. {d_pressure.max():+.4f}"
+    assert np.abs(d_base).max() < 0.001, f"base: {d_base.min():+.4f} .. {d_base.max():+.4f}"
+    assert 0.002 < d_friction.min() and d_friction.max() < 0.007, \
+        f"friction: {d_friction.min():+.4f} .. {d_friction.max():+.4f}"
 
 
 @pytest.fixture(scope="module")
@@ -88,8 +131,8 @@ def test_every_comparable_flight_within_five_percent(all_rows):
     # fly faster and longer, where the two estimators' transonic and coast drag differ more (the
     # table of docs/validation/openrocket-flights.md gives each number).
     script, rows = all_rows
-    rows = [r for r in rows if r.comparable and r.design != "base-drag-hack-short-wide"]
-    assert len(rows) >= 20  # the single-stage designs' simulations (the base drag hack: above)
+    rows = [r for r in rows if r.comparable]
+    assert len(rows) >= 24  # the single-stage designs' simulations
     for r in rows:
         for key in ("maxaltitude", "maxvelocity"):
             d = script.deviation(r, key)
