@@ -81,6 +81,8 @@ class Flight:
       (the partial history is kept).
     - ``warnings``: what is physically doubtful about the result, a list of dicts
       (``code``, ``message``, ``time_s``); see docs/reliability.md.
+    - ``bodies``: a staged flight's dropped stages (``[[stages]]``), each a :class:`Flight`
+      from its separation to its own end (its ``case_name`` is the stage's name); empty for one body.
     """
 
     def __init__(self, raw: dict | None, case_name: str):
@@ -95,6 +97,7 @@ class Flight:
         phases = list(raw["phases"])
         history["phase"] = pd.Categorical.from_codes(history["phase"].astype(int), categories=phases)
         self.history: pd.DataFrame = history
+        self.bodies: list[Flight] = [Flight(b, json.loads(b["summary"]).get("name", "")) for b in raw.get("bodies", [])]
 
     @classmethod
     def load(cls, outdir: str | os.PathLike) -> "Flight":
@@ -123,6 +126,7 @@ class Flight:
             raise _core.InputError(f"{str(outdir)!r} has no trajectory.parquet or trajectory.csv")
         flight = cls(None, summary.get("name", outdir.name))
         flight.summary, flight.events, flight.history = summary, events, history
+        flight.bodies = [cls.load(d) for d in sorted((outdir / "bodies").glob("*")) if (d / "summary.json").is_file()]
         flight.end_reason = summary.get("end_reason", "")
         # EndReason::describe (crates/sdps-core/src/flight/summary.rs): "failed: <why>" for a numerical failure.
         flight.failed = flight.end_reason.startswith("failed")

@@ -15,7 +15,7 @@
 //! rewrites the snapshots, and the commit that carries them says why.
 
 use sdps_core::case::Case;
-use sdps_core::flight::{history, FlightSetup};
+use sdps_core::flight::history;
 use sdps_core::reports::vehicle_report::vehicle_report;
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
@@ -56,9 +56,7 @@ fn golden_name(case_path: &Path) -> String {
 /// The snapshot of one case, as JSON.
 fn snapshot(case_path: &Path) -> Value {
     let case = Case::from_path(case_path).unwrap_or_else(|e| panic!("{}: {e}", case_path.display()));
-    let flight = FlightSetup::from_case(&case)
-        .unwrap_or_else(|e| panic!("{}: {e}", case_path.display()))
-        .run(true);
+    let flight = sdps_core::build::simulate(&case).unwrap_or_else(|e| panic!("{}: {e}", case_path.display()));
     let time = history::column("time_s");
     let thinned: Vec<Value> = flight
         .history
@@ -73,7 +71,7 @@ fn snapshot(case_path: &Path) -> Value {
                               "cp_station_m": report.cp_station_m }),
         Err(e) => json!({ "error": e.to_string() }),
     };
-    json!({
+    let mut snapshot = json!({
         "case": golden_name(case_path),
         "summary": flight.summary,
         "events": flight.events,
@@ -82,7 +80,17 @@ fn snapshot(case_path: &Path) -> Value {
         "history_columns": history::COLUMNS.to_vec(),
         "history_every_1s": thinned,
         "vehicle": vehicle,
-    })
+    });
+    // A staged flight's dropped stages: their summaries and events.
+    if !flight.bodies.is_empty() {
+        let bodies: Vec<Value> = flight
+            .bodies
+            .iter()
+            .map(|b| json!({ "summary": b.summary, "events": b.events, "final_state": b.final_state }))
+            .collect();
+        snapshot["bodies"] = Value::from(bodies);
+    }
+    snapshot
 }
 
 /// The snapshot as text: pretty JSON, but one line per history row so that the

@@ -344,12 +344,23 @@ fn case_schema() -> String {
 }
 
 /// Flies a case. Returns a dict: `columns` (names), `data` (rows x columns
-/// array), `summary` and `events` (JSON text), `end_reason`, `phases` (names by code).
+/// array), `summary` and `events` (JSON text), `end_reason`, `phases` (names by
+/// code), `failed`, and `bodies`: a staged flight's dropped stages, each a dict
+/// of the same keys.
 #[pyfunction]
 #[pyo3(signature = (case, record=true))]
 fn simulate<'py>(py: Python<'py>, case: &PyCase, record: bool) -> PyResult<Bound<'py, PyDict>> {
-    let setup = FlightSetup::from_case(&case.inner).map_err(to_py_err)?;
-    let flight = py.allow_threads(|| setup.run(record));
+    let flight = if case.inner.stages.is_empty() {
+        let setup = FlightSetup::from_case(&case.inner).map_err(to_py_err)?;
+        py.allow_threads(|| setup.run(record))
+    } else {
+        let staged = sdps_core::build::stages::staged_setup(&case.inner).map_err(to_py_err)?;
+        py.allow_threads(|| staged.run(record))
+    };
+    flight_dict(py, &flight)
+}
+
+fn flight_dict<'py>(py: Python<'py>, flight: &sdps_core::flight::Flight) -> PyResult<Bound<'py, PyDict>> {
     let rows = flight.history.rows.len();
     let flat: Vec<f64> = flight.history.rows.iter().flat_map(|r| r.iter().copied()).collect();
     let data = numpy::ndarray::Array2::from_shape_vec((rows, history::WIDTH), flat).expect("rows x width");
@@ -372,6 +383,12 @@ fn simulate<'py>(py: Python<'py>, case: &PyCase, record: bool) -> PyResult<Bound
             .to_vec(),
     )?;
     d.set_item("failed", matches!(flight.end_reason, EndReason::Failed(_)))?;
+    let bodies = flight
+        .bodies
+        .iter()
+        .map(|b| flight_dict(py, b))
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("bodies", bodies)?;
     Ok(d)
 }
 

@@ -60,7 +60,29 @@ def write_results(flight: sdps.Flight, outdir: Path) -> list[Path]:
     summary = outdir / "summary.json"
     summary.write_text(flight.summary_json() + "\n")
     paths.append(summary)
+    # A staged flight's dropped stages, each in a folder of its own (Flight.load reads them back).
+    for body in getattr(flight, "bodies", []):
+        paths += write_results(body, outdir / "bodies" / body.case_name)
     return paths
+
+
+def body_lines(flight: sdps.Flight) -> list[str]:
+    """One line per dropped stage: separation, apogee, landing point (a staged flight)."""
+    out = []
+    for body in flight.bodies:
+        s = body.summary
+        start = body.history["time_s"].iloc[0] if len(body.history) else float("nan")
+        line = f"{body.case_name:<21} separated at t = {start:.2f} s"
+        if s.get("apogee_agl_m") is not None:
+            line += f", apogee {s['apogee_agl_m']:,.1f} m AGL at t = {s['apogee_time_s']:.2f} s"
+        if s.get("impact_distance_m") is not None:
+            line += (f", lands {s['impact_distance_m']:,.0f} m from the pad, bearing {s['impact_bearing_deg']:.1f} deg"
+                     f" ({s['impact_latitude_deg']:.5f}, {s['impact_longitude_deg']:.5f}) at "
+                     f"{s['impact_speed_m_s']:.1f} m/s{' under canopy' if s.get('under_canopy_at_end') else ''}")
+        else:
+            line += f"; {s.get('end_reason', '')}"
+        out.append(line)
+    return out
 
 
 def print_warnings(summary: dict, codes: set[str] | None = None) -> None:
@@ -84,7 +106,11 @@ def main(args: argparse.Namespace) -> int:
             raise sdps.InputError("--plots writes files: it cannot go with --no-files")
     flight = sdps.simulate(load(args))
     print(summary_table(flight.summary, flight.events))
+    for line in body_lines(flight):
+        print(line)
     print_warnings(flight.summary)
+    for body in flight.bodies:
+        print_warnings(body.summary)
     if not args.no_files:
         outdir = output_dir(args.case, args.output)
         paths = write_results(flight, outdir)

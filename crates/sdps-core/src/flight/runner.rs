@@ -184,6 +184,10 @@ pub(crate) struct Separated {
 pub(crate) fn run_phases(staged: &StagedSetup, record: bool) -> (Flight, Vec<Separated>) {
     let mut runner = Runner::new(&staged.phases[0], record);
     runner.staged = Some(staged);
+    // The flight is the upper stage's, from the pad: it carries the case's name.
+    if let Some(upper) = staged.phases.last() {
+        runner.summary.name = upper.name.clone();
+    }
     runner.arm_separation();
     runner.run_inner()
 }

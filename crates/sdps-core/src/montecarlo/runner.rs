@@ -117,6 +117,7 @@ impl Plan {
     /// failure is checked here, and the case is built once with each input at its
     /// mean, so a mistake is reported before any flight runs.
     pub fn monte_carlo(case: &Case, samples: Option<u64>, seed: Option<u64>) -> SdpsResult<Plan> {
+        refuse_stages(case, "a Monte Carlo")?;
         let mut config = case.montecarlo.clone().unwrap_or(MonteCarloConfig {
             samples: 100,
             seed: 0,
@@ -205,6 +206,7 @@ impl Plan {
     /// A deterministic sweep: every combination of the values given per key
     /// (the last key varies fastest). Each value is tried on the case first.
     pub fn sweep(case: &Case, sets: &[(String, Vec<Value>)]) -> SdpsResult<Plan> {
+        refuse_stages(case, "a sweep")?;
         if sets.is_empty() {
             return Err(SdpsError::Config(
                 "sweep: give at least one KEY=v1,v2,... to vary".into(),
@@ -409,6 +411,18 @@ pub fn turbulence_rng(seed: u64, index: u64) -> rand_chacha::ChaCha8Rng {
     let mut rng = sample_rng(seed, index);
     rng.set_word_pos(1u128 << 40);
     rng
+}
+
+/// Dispersions fly one body per sample: a staged case is refused in one line
+/// (its bodies' landing columns are not in the per-flight table yet).
+fn refuse_stages(case: &Case, what: &str) -> SdpsResult<()> {
+    if case.stages.is_empty() {
+        return Ok(());
+    }
+    Err(SdpsError::Config(format!(
+        "stages: {what} of a staged case is not supported yet ({} stages; sdps run and sdps.simulate fly it)",
+        case.stages.len() + 1
+    )))
 }
 
 /// Applies the motor failures of a sample: a motor that does not ignite gives no

@@ -405,6 +405,17 @@ fn propellant_items(mass: &VehicleMass, ignition: &PropulsionSample, propellant_
 
 /// The budget, totals and outline of a case's vehicle.
 pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
+    if !case.stages.is_empty() {
+        // The upper stage alone (the stack's budget is the stages' together).
+        let cases = build::stages::stage_cases(case)?;
+        let mut report = vehicle_report(&cases.upper)?;
+        let names: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
+        report.notes.push(format!(
+            "a staged vehicle: the budget is the upper stage's alone, without the stages below ({})",
+            names.join(", ")
+        ));
+        return Ok(report);
+    }
     let d_ref = case
         .vehicle
         .reference_diameter_m

@@ -1,0 +1,76 @@
+"""Staged flights from Python and the command line: the dropped stages are the flight's ``bodies``,
+written and read back, printed, and refused by the one-body commands with one line.
+
+The physics of the split is checked in crates/sdps-core/tests/staging.rs (momentum conserved, each body
+the free particle in a vacuum); here: the example flies, its parts add up, and the booster's descent
+under its parachute ends at the closed-form terminal speed.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import sdps
+from sdps.env import atmosphere, gravity
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "two-stage-validation-vehicle.toml"
+
+
+@pytest.fixture(scope="module")
+def flight():
+    return sdps.simulate(EXAMPLE)
+
+
+def test_the_dropped_stage_is_a_body_of_its_own(flight):
+    assert [b.case_name for b in flight.bodies] == ["booster"]
+    booster = flight.bodies[0]
+    sep = next(e for e in flight.events if e["name"] == "separation_booster")
+    # Burnout at 3.0 s plus the 0.5 s delay of the case.
+    assert sep["time_s"] == pytest.approx(3.5, abs=1e-9)
+    assert booster.history["time_s"].iloc[0] == pytest.approx(sep["time_s"], abs=1e-12)
+    # Both land on their own; the sustainer lit 1 s after the separation burns for 25 s.
+    assert flight.summary["end_reason"] == booster.summary["end_reason"] == "ground impact"
+    burnouts = [e["time_s"] for e in flight.events if e["name"] == "burnout"]
+    assert burnouts == pytest.approx([3.0, 3.5 + 1.0 + 25.0], abs=1e-9)
+    # Masses: the stack's just before the split is the sum of the parts' just after it.
+    at = flight.history.index[flight.history["time_s"] == sep["time_s"]][0]
+    stack = flight.history.loc[at, "mass_kg"]
+    upper = flight.history.loc[at + 1, "mass_kg"]
+    assert stack == pytest.approx(upper + booster.history["mass_kg"].iloc[0], rel=1e-9)
+    # The booster under its canopy at the ground: the parachute's terminal speed, v = sqrt(2 m g /
+    # (rho Cd A)) at the pad (J2 gravity with the centrifugal term, US 1976 air); 1 %: the chute's
+    # drag only is flown under canopy, and the last metres are still settling.
+    last = booster.history.iloc[-1]
+    assert last["phase"] == "under_canopy"
+    chute = 1.5 * math.pi * 2.0 ** 2 / 4
+    g = gravity(-34.5833, 0.0, model="j2").magnitude_m_s2
+    v = math.sqrt(2 * last["mass_kg"] * g / (float(atmosphere(0.0).density_kg_m3) * chute))
+    assert last["v_down_m_s"] == pytest.approx(v, rel=0.01)
+
+
+def test_results_and_the_command_line_carry_every_body(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "sdps", "run", str(EXAMPLE), "-o", str(tmp_path / "out")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "booster" in r.stdout and "separated at t = 3.50 s" in r.stdout
+    assert (tmp_path / "out" / "bodies" / "booster" / "summary.json").is_file()
+    back = sdps.Flight.load(tmp_path / "out")
+    assert [b.summary["name"] for b in back.bodies] == ["booster"]
+    assert back.bodies[0].summary["apogee_agl_m"] > 100
+
+
+def test_one_body_commands_refuse_a_staged_case_in_one_line():
+    import tomllib
+
+    case = tomllib.loads(EXAMPLE.read_text())
+    case["montecarlo"] = {"samples": 2, "vary": [{"key": "aerodynamics.scale.cd", "dist": "normal", "mean": 1.0,
+                                                  "sd": 0.1}]}
+    with pytest.raises(sdps.InputError) as err:
+        sdps.monte_carlo(sdps.load_case(case, base_dir=EXAMPLE.parent), samples=2)
+    assert str(err.value).startswith("stages:") and "\n" not in str(err.value)
