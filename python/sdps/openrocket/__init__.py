@@ -50,14 +50,14 @@ class ImportedCase:
 
 
 def import_ork(path: str | Path, simulation: int | str | None = None, motor: str | Path | None = None,
-               stage: int = 0) -> ImportedCase:
+               stage: int | None = None) -> ImportedCase:
     """Converts an OpenRocket design into an sdps case.
 
     ``simulation``: the stored simulation whose launch conditions and motor configuration to take (1-based
     number or name; default: the first one that flies the default motor configuration, else the first).
     ``motor``: a thrust-curve file (.eng, .rse or CSV) that supplies or replaces the design's motor.
-    ``stage``: which stage to fly (0, the first, is the sustainer of a multi-stage design: sdps flies one
-    body until staging lands; the others are named in the notes).
+    ``stage``: None (the default) flies every axial stage (``[[stages]]``, :mod:`sdps.openrocket.stages`);
+    a number flies that stage alone (0: the sustainer), the others named in the notes.
     """
     from sdps.openrocket import conditions
 
@@ -67,11 +67,23 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
     stages = build_tree(rocket)
     conv = Converter()
     notes = conv.out.notes
-    if len(stages) > 1:
-        others = ", ".join(s.name for i, s in enumerate(stages) if i != stage)
-        notes.append(f"{len(stages)} stages: only {stages[stage].name!r} is flown (staging is not in sdps yet); "
-                     f"left out: {others}")
-    conv.convert(stages[stage])
+    staged = len(stages) > 1 and stage is None
+    if staged and motor is not None:
+        raise FileFormatError(f"{path}: --motor FILE with a design of {len(stages)} stages: import it "
+                              "(sdps import) and give each stage's motor in the case")
+    parts: list[tuple[int, int, int, int, int, int]] = []
+    if staged:
+        for st in stages:
+            out = conv.out
+            c0, m0, p0 = len(out.components), len(out.motor_mounts), len(out.parachutes)
+            conv.convert(st)
+            parts.append((c0, len(out.components), m0, len(out.motor_mounts), p0, len(out.parachutes)))
+    else:
+        stage = stage or 0
+        if len(stages) > 1:
+            others = ", ".join(s.name for i, s in enumerate(stages) if i != stage)
+            notes.append(f"{len(stages)} stages: only {stages[stage].name!r} is flown; left out: {others}")
+        conv.convert(stages[stage])
     imported = conv.out
     sim = conditions.select_simulation(root, simulation, notes)
     case: dict = {"name": (rocket.findtext("name") or path.stem) + (f" ({sim.name})" if sim is not None else "")}
@@ -83,19 +95,74 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
                 for c in body)
     length = max(c["position_m"] + c.get("length_m", 0.0) for c in body)
     case["vehicle"] = {"reference_diameter_m": ref_d, "length_m": length, "components": imported.components}
-    motor_part = conditions.motor_section(root, imported.motor_mounts, sim, motor, notes)
+    if staged:
+        from sdps.openrocket.stages import stage_name, staged_sections
+
+        taken: set[str] = set()
+        names = [stage_name(st.name, taken) for st in stages]
+        for i, (c0, c1, *_rest) in enumerate(parts[1:], start=1):
+            for c in imported.components[c0:c1]:
+                c["stage"] = names[i]
+        from sdps.openrocket.stages import clamp_to_stage_front
+
+        clamp_to_stage_front(imported.components, names, notes)
+        motor_part, lower = staged_sections(
+            root, stages, [imported.motor_mounts[m0:m1] for (_, _, m0, m1, _, _) in parts],
+            [imported.parachutes[p0:p1] for (*_, p0, p1) in parts], sim, names, notes)
+        parachutes = imported.parachutes[parts[0][4]:parts[0][5]]
+        case["stages"] = lower
+        case["vehicle"].pop("length_m", None)
+    else:
+        motor_part = conditions.motor_section(root, imported.motor_mounts, sim, motor, notes)
+        parachutes = imported.parachutes
     if motor_part is not None:
         case["motor"] = motor_part
-    recovery = conditions.recovery_section(imported.parachutes, case.get("motor"), notes)
+    recovery = conditions.recovery_section(parachutes, case.get("motor"), notes,
+                                           sim.config_id if sim is not None else None)
     motor_label = case["motor"].pop("_label", "") if "motor" in case else ""
     if "motor" in case:
-        case["motor"].pop("_ejection_s", None)
+        for key in ("_ejection_s", "_ignition_event", "_burn_end_s", "_delay_s"):
+            case["motor"].pop(key, None)
     if recovery:
         case["recovery"] = {"parachutes": recovery}
     case["simulation"] = conditions.simulation_section(sim)
     _apply_mass_overrides(case, imported)
+    _fit_rail_guides(case, notes)
     return ImportedCase(case, imported.sources, notes, design=str(path), simulation=sim.name if sim else "",
                         motor=motor_label)
+
+
+def _fit_rail_guides(case: dict, notes: list[str]) -> None:
+    """The rail guides that are on the rail at the launch.
+
+    sdps slides the vehicle until its forward guide (the fore end of the first lug or button) leaves the
+    rail; a guide already above the rail's top at the launch (a staged design's upper-stage buttons over a
+    short rail) does not hold it, and OpenRocket flies such a design: the guides below the top are taken,
+    with a note; with none on the rail the vehicle flies off the rail's length without guides.
+    """
+    comps = case["vehicle"]["components"]
+    rail = case["launch"]["rail"]
+    guides = []
+    for c in comps:
+        if c["shape"] == "launch_lug":
+            guides.append((c["position_m"], c["position_m"] + c["length_m"], c["name"]))
+        elif c["shape"] == "rail_button":
+            half = 0.5 * c.get("inner_diameter_m", 0.0)
+            guides.append((c["position_m"] - half, c["position_m"] + half, c["name"]))
+    if not guides:
+        return
+    outer = [c for c in comps if c["shape"] not in ("launch_lug", "rail_button", "point_mass", "parachute")]
+    aft_end = max(c["position_m"] + c.get("length_m", 0.0) for c in outer) if outer else 0.0
+    top = aft_end - rail["length_m"]
+    guides.sort()
+    if guides[0][0] > top:
+        return
+    on_rail = [g for g in guides if g[0] > top]
+    if on_rail:
+        rail["fore_guide_station_m"], rail["aft_guide_station_m"] = on_rail[0][0], max(g[1] for g in on_rail)
+        above = ", ".join(g[2] for g in guides if g[0] <= top)
+        notes.append(f"rail guides {above} stand above the {rail['length_m']:g} m rail at the launch: the vehicle "
+                     f"is guided by {', '.join(g[2] for g in on_rail)}")
 
 
 def _apply_mass_overrides(case: dict, imported) -> None:

@@ -248,6 +248,10 @@ class Converter:
         if not length or not r or isinstance(length, Auto) or isinstance(r, Auto):
             return
         t = number(el, f"{side}shoulderthickness", 0.0, where)
+        if t == 0.0:
+            # OpenRocket's shoulder volume is pi L (r^2 - (r - t)^2): a zero thickness weighs nothing
+            # (a filled shoulder is t >= r), and a shoulder never shapes the outer body.
+            return
         x = station if side == "aft" else station - length
         # A mass override of the component covers its shoulders (OpenRocket counts them as part of it).
         fill = {"mass_kg": 0.0} if override is not None else _fill(el, where, None)
@@ -426,6 +430,7 @@ class Converter:
                  "cd": PARACHUTE_DEFAULT_CD if isinstance(cd, Auto) else cd}
         chute["_event"] = (text(el, "deployevent", "ejection"), float(number(el, "deployaltitude", 0.0, where) or 0),
                            float(number(el, "deploydelay", 0.0, where) or 0), where)
+        chute["_element"] = el  # per-configuration deployment (conditions.recovery_section)
         self.out.parachutes.append(chute)
 
     def _streamer(self, node: Placed, override: float | None) -> None:
@@ -443,6 +448,7 @@ class Converter:
         chute = {"name": self.out.components[-1]["name"], "cds_m2": cd_value * length * width}
         chute["_event"] = (text(el, "deployevent", "ejection"), float(number(el, "deployaltitude", 0.0, where) or 0),
                            float(number(el, "deploydelay", 0.0, where) or 0), where)
+        chute["_element"] = el  # per-configuration deployment (conditions.recovery_section)
         self.out.parachutes.append(chute)
 
     # -- fins and protuberances --------------------------------------------------------------------

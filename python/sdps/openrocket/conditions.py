@@ -141,7 +141,7 @@ def _delay(motor: ET.Element | None) -> float:
 
 
 def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None, motor_file: str | Path | None,
-                  notes: list[str]) -> dict | None:
+                  notes: list[str], staged: bool = False) -> dict | None:
     """The ``[motor]`` section. The core adds the motor's hardware (the curve's loaded mass less its
     propellant) at the motor, as OpenRocket does; a team's curve without masses is an error there."""
     config = sim.config_id if sim is not None else next(
@@ -181,22 +181,39 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
             if ic.get("configid") == m.get("configid"):
                 event = (ic.findtext("ignitionevent") or "automatic", _num(ic, "ignitiondelay", 0.0))
         event = event or (mm.findtext("ignitionevent") or "automatic", _num(mm, "ignitiondelay", 0.0))
-        if event[0] not in ("automatic", "launch"):
+        if event[0] not in ("automatic", "launch") and not staged:
             notes.append(f"motor ignition {event[0]!r} flown as ignition at launch")
         ignition = event[1]
+    else:
+        event = ("automatic", 0.0)
     burn_end = curve_info(file_path)["end_time_s"]
     section = {"kind": "curve", "file": str(file_path), "nozzle_exit_station_m": aft,
                "propellant_cg_station_m": fore + cg_x, "ignition_time_s": ignition,
-               "_label": label, "_ejection_s": (ignition + burn_end + delay) if math.isfinite(delay) else None}
+               "_label": label, "_ejection_s": (ignition + burn_end + delay) if math.isfinite(delay) else None,
+               # For a staged design's timeline (sdps.openrocket.stages).
+               "_ignition_event": event[0], "_burn_end_s": burn_end, "_delay_s": delay}
     return section
 
 
-def recovery_section(parachutes: list[dict], motor: dict | None, notes: list[str]) -> list[dict]:
+def _deployment(p: dict, config: str | None) -> tuple[str, float, float, str]:
+    """A recovery device's deployment: the configuration's own (``<deploymentconfiguration>``), else its default."""
+    event, altitude, delay, where = p["_event"]
+    el = p.get("_element")
+    if el is not None and config is not None:
+        for dc in [*el.findall("deploymentconfiguration"), *el.findall("deployconfiguration")]:
+            if dc.get("configid") == config:
+                return ((dc.findtext("deployevent") or event), _num(dc, "deployaltitude", altitude),
+                        _num(dc, "deploydelay", delay), where)
+    return event, altitude, delay, where
+
+
+def recovery_section(parachutes: list[dict], motor: dict | None, notes: list[str],
+                     config: str | None = None) -> list[dict]:
     out = []
     ejection = motor.get("_ejection_s") if motor else None
     for p in parachutes:
-        event, altitude, delay, where = p.pop("_event")
-        chute = dict(p)
+        event, altitude, delay, where = _deployment(p, config)
+        chute = {k: v for k, v in p.items() if not k.startswith("_")}
         if event == "apogee":
             chute.update(trigger="apogee", delay_s=delay)
         elif event == "altitude":

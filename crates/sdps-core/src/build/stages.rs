@@ -63,6 +63,14 @@ fn body_case(
         ..AeroConfig::default()
     };
     out.montecarlo = None;
+    if let Some(rail) = out.launch.rail.as_mut() {
+        // Guide stations given for the stack on the pad; a body that starts from a
+        // separation is never on the rail.
+        if !keep(None) || case.stages.iter().all(|s| !keep(Some(s.name.as_str()))) {
+            rail.fore_guide_station_m = None;
+            rail.aft_guide_station_m = None;
+        }
+    }
     out
 }
 
@@ -252,6 +260,25 @@ fn with_front_face(mut c: Case) -> SdpsResult<(Case, f64)> {
         .ok_or_else(|| SdpsError::Config(format!("stages: {}: its front piece has no diameter", front.name)))?;
     let length = FRONT_FACE_CALIBRES * diameter;
     let origin = front.position_m - length;
+    let front_m = front.position_m;
+    use ComponentShape as S;
+    let outside = |x: &&ComponentConfig| {
+        matches!(
+            x.shape,
+            S::TrapezoidalFins | S::EllipticalFins | S::FreeformFins | S::TubeFins | S::LaunchLug
+        ) && x.position_m < front_m - 1e-9
+    };
+    if let Some(x) = c.vehicle.components.iter().find(outside) {
+        return Err(SdpsError::invalid(
+            format!("vehicle.components.{}.position_m", x.name),
+            x.position_m,
+            format!(
+                "a station at or aft of the front of stage {:?} ({front_m} m): a dropped stage starts at its \
+                 foremost body tube",
+                c.name
+            ),
+        ));
+    }
     for x in &mut c.vehicle.components {
         x.position_m -= origin;
     }
