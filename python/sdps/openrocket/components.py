@@ -26,6 +26,8 @@ from sdps.openrocket.xmlvalues import count as xml_count
 #: OpenRocket's finishes (``ExternalComponent.Finish``) as sdps finishes.
 FINISHES = {"rough": "rough", "unfinished": "unfinished", "normal": "regular_paint", "smooth": "smooth_paint",
             "finishpolished": "polished", "polished": "polished", "mirror": "mirror"}
+#: OpenRocket's smallest shoulder that has mass (``Transition.MINFEATURE``), m.
+_MIN_FEATURE_M = 0.001
 #: OpenRocket's default parachute drag coefficient ("auto" CD, ``Parachute.DEFAULT_CD``).
 PARACHUTE_DEFAULT_CD = 0.8
 
@@ -143,6 +145,16 @@ def _stack_radius(node: Placed, end: str, visiting: frozenset) -> float | None:
     return None
 
 
+def _per_instance(comp: dict, count: int) -> dict:
+    """A component of ``count`` instances (rail buttons, lugs, rings) split into its copies: an override
+    mass is the whole set's (OpenRocket's ``getComponentMass`` of an instanced component covers every
+    instance, e.g. ``RailButton.getComponentVolume``, and ``MassCalculation.calculateStructure`` puts the
+    override in its place), so each copy carries its share."""
+    if count > 1 and "mass_kg" in comp:
+        return {**comp, "mass_kg": comp["mass_kg"] / count}
+    return comp
+
+
 def _radial_offsets(el, where: str) -> dict:
     """Off-axis placement of an inner component (radial position and direction)."""
     r = number(el, "radialposition", 0.0, where)
@@ -248,6 +260,14 @@ class Converter:
         if not length or not r or isinstance(length, Auto) or isinstance(r, Auto):
             return
         t = number(el, f"{side}shoulderthickness", 0.0, where)
+        # OpenRocket (Transition.calculateProperties) counts a shoulder longer than 1 mm
+        # (MINFEATURE) as a ring from its radius to max(radius - thickness, 0), and its cap as a disc
+        # of that inner radius and the thickness: a zero thickness is a shoulder without mass (the
+        # tube-fin-rocket's nose shoulder), not a solid plug.
+        if isinstance(t, Filled):
+            t = r
+        if length <= _MIN_FEATURE_M or isinstance(t, Auto) or not t or t <= 0:
+            return
         x = station if side == "aft" else station - length
         # A mass override of the component covers its shoulders (OpenRocket counts them as part of it).
         fill = {"mass_kg": 0.0} if override is not None else _fill(el, where, None)
@@ -385,6 +405,7 @@ class Converter:
         el = node.element
         count = xml_count(el, "instancecount", 1, node.path)
         sep = number(el, "instanceseparation", 0.0, node.path) or 0.0
+        comp = _per_instance(comp, count)
         for i in range(max(count, 1)):
             c = dict(comp)
             c["position_m"] = comp["position_m"] + i * float(sep)
@@ -469,6 +490,46 @@ class Converter:
         comp.update(_finish(el))
         return comp
 
+    def _fin_tabs(self, node: Placed, fins: dict, override: float | None) -> None:
+        """The fin tabs, one plate per fin inside the body (OpenRocket counts them in the fin set's mass and
+        CG, FinSet.calculateCM; the air does not see them). A tab is the rectangle ``tablength`` along the
+        root by ``tabheight`` below the body surface, full fin thickness (the cross-section factor applies to
+        the exposed fin only), placed along the root chord by ``<tabposition relativeto=...>``: top/front
+        (from the leading edge), middle/center (centre on the root's centre) or bottom/end (from the
+        trailing edge)."""
+        el, where = node.element, node.path
+        length = number(el, "tablength", 0.0, where)
+        height = number(el, "tabheight", 0.0, where)
+        if override is not None or isinstance(length, Auto) or isinstance(height, Auto) or not length or not height:
+            return
+        # OpenRocket ignores tabs below 1e-8 m^2 (FinSet.isTabTrivial) and clamps the height to the body radius.
+        body_r = 0.5 * fins["body_diameter_m"]
+        height = min(height, body_r) if body_r > 0 else height
+        if length * height < 1e-8 or height <= 0:
+            return
+        root = node.length_m
+        method, offset = "middle", 0.0
+        for tp in el.findall("tabposition"):
+            rel = (tp.get("relativeto") or "").lower()
+            if rel in _TAB_METHODS:
+                method = _TAB_METHODS[rel]
+                offset = float(number(tp, ".", 0.0, where) or 0.0) if tp.text else 0.0
+                break
+        front = {"top": offset, "middle": 0.5 * (root - length) + offset, "bottom": root - length + offset}[method]
+        if node.parent is not None and node.parent.tag != "bodytube":
+            self.out.notes.append(f"{where}: the fin tabs are taken as rectangles below a cylinder of the body's "
+                                  "radius at the fins (the parent is not a body tube)")
+        radial_centre = body_r - 0.5 * height
+        count = fins["count"]
+        fill = {k: fins[k] for k in ("density_kg_m3", "material", "mass_kg") if k in fins}
+        for i in range(count):
+            phi = fins.get("roll_deg", 0.0) + 360.0 * i / count
+            self.add(node, {"name": f"{node.name} tab {i + 1}", "shape": "plate", "normal": "z",
+                            "position_m": node.x_m + front, "width_m": length, "height_m": height,
+                            "thickness_m": fins["thickness_m"], "roll_deg": phi,
+                            "offset_y_m": radial_centre * math.cos(math.radians(phi)),
+                            "offset_z_m": radial_centre * math.sin(math.radians(phi)), **fill}, "fin tab")
+
     def _trapezoidfinset(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
         comp = self._fin_common(node, override)
@@ -476,6 +537,7 @@ class Converter:
                      "tip_chord_m": required(el, "tipchord", where), "span_m": required(el, "height", where),
                      "sweep_m": required(el, "sweeplength", where)})
         self.add(node, comp)
+        self._fin_tabs(node, comp, override)
 
     def _ellipticalfinset(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
@@ -483,6 +545,7 @@ class Converter:
         comp.update({"shape": "elliptical_fins", "root_chord_m": required(el, "rootchord", where),
                      "span_m": required(el, "height", where)})
         self.add(node, comp)
+        self._fin_tabs(node, comp, override)
 
     def _freeformfinset(self, node: Placed, override: float | None) -> None:
         el = node.element
@@ -500,6 +563,7 @@ class Converter:
         comp = self._fin_common(node, override)
         comp.update({"shape": "freeform_fins", "points_m": points})
         self.add(node, comp)
+        self._fin_tabs(node, comp, override)
 
     def _tubefinset(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
@@ -546,6 +610,7 @@ class Converter:
                 **_fill(el, where, override)}
         count = xml_count(el, "instancecount", 1, node.path)
         sep = float(number(el, "instanceseparation", 0.0, where) or 0.0)
+        comp = _per_instance(comp, count)
         for i in range(max(count, 1)):
             # OpenRocket places a button by its fore edge; the component's station is its axis.
             axis = node.x_m + i * sep + d_out / 2
@@ -561,6 +626,10 @@ class Converter:
 
     _parallelstage = _podset
 
+
+#: OpenRocket's tab position references (``<tabposition relativeto=...>``, legacy and current names).
+_TAB_METHODS = {"front": "top", "top": "top", "center": "middle", "middle": "middle", "end": "bottom",
+                "bottom": "bottom"}
 
 #: Components the air does not see (no drag override applies to them).
 _NOT_OUTER = {"point_mass", "parachute", "bulkhead", "fuel_grain", "oxidizer_tank", "plate"}

@@ -69,8 +69,11 @@ def _axial_length(el: ET.Element, tag: str, where: str) -> float:
         v = number(el, "rootchord", 0.0, where)
         return 0.0 if isinstance(v, Auto) else v
     if tag == "freeformfinset":
+        # OpenRocket's length of a free-form fin set is its root chord, from the first point to the
+        # last (FreeformFinSet.setPoints / update), not the outline's extent: an outline reaching aft
+        # of its root trailing edge (base-drag-hack-short-wide.ork) is placed "bottom" by the root.
         xs = [float(p.get("x", "0")) for p in el.iter("point")]
-        return max(xs) - min(xs) if xs else 0.0
+        return xs[-1] - xs[0] if xs else 0.0
     if tag == "railbutton":
         v = number(el, "outerdiameter", 0.0, where)
         return 0.0 if isinstance(v, Auto) else v
