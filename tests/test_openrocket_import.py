@@ -157,6 +157,71 @@ def test_components_sit_where_openrocket_places_them(design):
     assert c["chute"]["mass_kg"] == pytest.approx(math.pi * 0.2 ** 2 * 0.067 + 6 * 0.4 * 0.0018, rel=1e-12)
 
 
+def _variant(tmp_path: Path, name: str, *replacements: tuple[str, str]) -> Path:
+    """The synthetic design with some of its XML replaced (each replacement must apply)."""
+    text = DESIGN
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp_path / f"{name}.ork"
+    path.write_text(text)
+    return path
+
+
+def test_shoulders_fin_tabs_and_shared_overrides_weigh_what_openrocket_counts(design, tmp_path):
+    _, eng = design
+    fins = "<rootchord>0.06</rootchord>"
+    nose = "<aftradius>0.02</aftradius>"
+    shoulder = "<aftshoulderradius>0.019</aftshoulderradius><aftshoulderlength>0.03</aftshoulderlength>"
+    buttons = ("<railbutton><name>Button</name><instancecount>2</instancecount>"
+               "<instanceseparation>0.2</instanceseparation><axialoffset method='top'>0.1</axialoffset>"
+               "<overridemass>0.004</overridemass><overridesubcomponentsmass>false</overridesubcomponentsmass>"
+               "<material type='bulk' density='1420.0'>Delrin</material><outerdiameter>0.01</outerdiameter>"
+               "<innerdiameter>0.006</innerdiameter><height>0.008</height><baseheight>0.002</baseheight>"
+               "<flangeheight>0.002</flangeheight></railbutton>")
+    ork = _variant(tmp_path, "masses",
+                   (fins, "<tabheight>0.01</tabheight><tablength>0.04</tablength>"
+                          "<tabposition relativeto='center'>0.005</tabposition>"
+                          "<tabposition relativeto='middle'>0.005</tabposition>" + fins),
+                   (nose, nose + shoulder + "<aftshoulderthickness>0.001</aftshoulderthickness>"),
+                   ("<masscomponent>", buttons + "<masscomponent>"))
+    budget = {r["name"]: r for r in sdps.vehicle.budget(import_ork(ork, motor=eng).case)["components"]}
+    # Fin tabs (FinSet.calculateCM): per fin a 0.04 x 0.01 m rectangle, full 2 mm thickness, of the
+    # fins' 680 kg/m^3, centred 5 mm aft of the root's middle: 0.435 + 0.03 + 0.005 = 0.47 m, its
+    # centre 5 mm below the 0.02 m body surface; the three together on the axis.
+    tabs = [r for n, r in budget.items() if n.startswith("fins_tab")]
+    assert len(tabs) == 3
+    assert sum(r["mass_kg"] for r in tabs) == pytest.approx(3 * 0.04 * 0.01 * 0.002 * 680.0, rel=1e-12)
+    assert all(r["cg_station_m"] == pytest.approx(0.47, abs=1e-12) for r in tabs)
+    comps = by_name(import_ork(ork, motor=eng))
+    assert math.hypot(comps["fins_tab_2"]["offset_y_m"], comps["fins_tab_2"]["offset_z_m"]) == pytest.approx(0.015)
+    # A shoulder is a ring from its radius to radius - thickness (Transition.calculateProperties):
+    # pi (0.019^2 - 0.018^2) 0.03 m x 1050 kg/m^3, its middle 15 mm aft of the nose's base.
+    ring = budget["nose_aft_shoulder"]
+    assert ring["mass_kg"] == pytest.approx(math.pi * (0.019 ** 2 - 0.018 ** 2) * 0.03 * 1050.0, rel=1e-12)
+    assert ring["cg_station_m"] == pytest.approx(0.115, abs=1e-12)
+    # The override of a set of instances is the whole set's (RailButton's mass covers its instances).
+    assert budget["button_1"]["mass_kg"] + budget["button_2"]["mass_kg"] == pytest.approx(0.004, rel=1e-12)
+    # A shoulder of zero thickness has no volume: no mass (it was a solid plug).
+    hollow = _variant(tmp_path, "hollow", (nose, nose + shoulder + "<aftshoulderthickness>0.0</aftshoulderthickness>"))
+    assert not any("shoulder" in c["name"] for c in import_ork(hollow, motor=eng).case["vehicle"]["components"])
+
+
+def test_a_free_form_fin_set_is_placed_by_its_root_chord(design, tmp_path):
+    # OpenRocket's length of a free-form fin set is its root chord (first to last point), so "bottom"
+    # puts the root's trailing edge (x = 0.05) at the tube's aft end less 5 mm, whatever the outline
+    # does aft of it (here it reaches x = 0.07): 0.5 - 0.005 - 0.05.
+    _, eng = design
+    old = ("<thickness>0.002</thickness><crosssection>square</crosssection><cant>0.0</cant>\n"
+           "                <rootchord>0.06</rootchord><tipchord>0.03</tipchord><sweeplength>0.02</sweeplength>"
+           "<height>0.04</height>")
+    new = ("<thickness>0.002</thickness><finpoints><point x='0.0' y='0.0'/><point x='0.02' y='0.04'/>"
+           "<point x='0.07' y='0.04'/><point x='0.07' y='0.01'/><point x='0.05' y='0.0'/></finpoints>")
+    ork = _variant(tmp_path, "freeform", ("<trapezoidfinset>", "<freeformfinset>"),
+                   ("</trapezoidfinset>", "</freeformfinset>"), (old, new))
+    assert by_name(import_ork(ork, motor=eng))["fins"]["position_m"] == pytest.approx(0.445, abs=1e-12)
+
+
 def test_launch_conditions_motor_and_recovery(design):
     ork, eng = design
     imported = import_ork(ork, motor=eng)
@@ -272,30 +337,62 @@ def test_cli_import_and_run(design, tmp_path):
 
 # -- against OpenRocket's stored results ------------------------------------------------------------
 
-TIMESERIES = [("a-simple-model-rocket", "A_simple_model_rocket", "Sustainer", 5),
-              ("dual-parachute-deployment", "Dual_parachute_deployment", "Sustainer", 6),
-              ("simulation-extensions", "Simulation_extensions", "Primary_stage", 3)]
+#: The single-stage designs whose launch mass sdps can express (the others have several stages, pods
+#: or a cluster, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
+MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "base-drag-hack-short-wide",
+                   "chute-release", "dual-parachute-deployment", "simulation-extensions",
+                   "simulation-scripting", "tube-fin-rocket"]
+#: Notes that mean the imported vehicle is not the whole one OpenRocket weighed.
+NOT_THE_WHOLE_VEHICLE = ("stages:", "pods are not flown", "cluster configuration", "not flown by sdps yet",
+                         "motors in the configuration", "no motor in the selected configuration")
+
+
+def stored_launch_values(design: str) -> list[tuple[int, float, float]]:
+    """(simulation number, mass kg, CG m) at t = 0 of every simulation stored inside the design."""
+    from sdps.openrocket.document import read_document
+
+    out = []
+    for i, sim in enumerate(read_document(SHARED / "ork" / f"{design}.ork").iter("simulation"), start=1):
+        branch = sim.find("flightdata/databranch")
+        point = None if branch is None else next(branch.iter("datapoint"), None)
+        if point is None:
+            continue
+        row = dict(zip(branch.get("types").split(","), (float(x) for x in point.text.split(","))))
+        assert row["Time"] == 0.0, (design, i)
+        out.append((i, row["Mass"], row["CG location"]))
+    return out
 
 
 @needs_shared
-@pytest.mark.parametrize("design, prefix, branch, sims", TIMESERIES)
-def test_launch_mass_and_cg_match_openrocket(design, prefix, branch, sims):
-    # OpenRocket's stored launch mass (3-4 digits) and CG (3 digits) of each simulation: the
-    # components' masses from their materials, the overrides (dual-parachute-deployment's stage
-    # overrides its total) and the motor from the database. Tolerances: the stored values are
-    # rounded to 1 g and 1 mm (0.065 kg, 0.248 m), so +-0.5 g and +-0.5 mm, plus 0.2 % of the mass and
-    # 2 mm of CG for the shapes OpenRocket integrates differently (shoulders, the motor as a
-    # uniform cylinder); the largest differences seen are 0.4 g and 1.8 mm.
-    for i in range(1, sims + 1):
+@pytest.mark.parametrize("design", MASS_COMPARABLE)
+def test_launch_mass_and_cg_match_openrocket(design):
+    # OpenRocket's launch mass and CG, stored at t = 0 in every simulation of the design (3 decimals:
+    # 0.065 kg, 0.248 m): the components' masses from their materials, the shoulders, fin tabs,
+    # overrides (dual-parachute-deployment's stage overrides its total; chute-release's rail buttons
+    # share one override) and the motor from the database. Tolerance: the rounding's half step,
+    # +-0.5 g and +-0.5 mm, plus 0.1 g and 0.1 mm for OpenRocket's 128-slice integration of the shells
+    # against sdps's (0.007 g and 0.01 mm on base-drag-hack's blunt ellipsoid nose). The largest
+    # differences left are 0.48 g (3d-printable, 80.52 g against 0.081 kg) and 0.44 mm
+    # (base-drag-hack with the E12, 89.56 mm against 0.090 m): within the rounding.
+    stored = stored_launch_values(design)
+    assert stored, design
+    for i, mass_kg, cg_m in stored:
         imported = import_ork(SHARED / "ork" / f"{design}.ork", simulation=i)
-        report = sdps.vehicle.budget(imported.case)
-        first = pd.read_csv(SHARED / "timeseries" / f"{prefix}__sim{i}__{branch}.csv").iloc[0]
-        assert report["ignition"]["mass_kg"] == pytest.approx(first["Mass"], abs=0.0005 + 0.002 * first["Mass"]), (design, i)
-        # dual-parachute-deployment's stage overrides the mass of all its parts: the 0.41 kg added
-        # sits at the parts' CG here; OpenRocket's stored CG lies 7-8 mm further aft, so it places that
-        # mass in a way its documents do not give (open question, docs/openrocket-import.md).
-        cg_tol = 0.009 if design == "dual-parachute-deployment" else 0.0025
-        assert report["ignition"]["cg_station_m"] == pytest.approx(first["CG location"], abs=cg_tol), (design, i)
+        assert not any(k in n for n in imported.notes for k in NOT_THE_WHOLE_VEHICLE), (design, i, imported.notes)
+        report = sdps.vehicle.budget(imported.case)["ignition"]
+        assert report["mass_kg"] == pytest.approx(mass_kg, abs=0.0005 + 0.0001), (design, i)
+        assert report["cg_station_m"] == pytest.approx(cg_m, abs=0.0005 + 0.0001), (design, i)
+
+
+@needs_shared
+def test_every_other_design_says_why_it_is_not_compared():
+    # A design left out of the mass comparison is one whose notes name what sdps leaves out of the
+    # vehicle (stages, pods, a cluster); every design stores its launch values.
+    for ork in sorted((SHARED / "ork").glob("*.ork")):
+        assert stored_launch_values(ork.stem), ork.stem
+        notes = import_ork(ork).notes
+        partial = any(k in n for n in notes for k in NOT_THE_WHOLE_VEHICLE)
+        assert partial == (ork.stem not in MASS_COMPARABLE), (ork.stem, notes)
 
 
 def test_a_damaged_design_is_an_error_or_a_case_never_a_traceback(design, tmp_path):
