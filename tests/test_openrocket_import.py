@@ -372,8 +372,8 @@ def test_launch_mass_and_cg_match_openrocket(design):
     # share one override) and the motor from the database. Tolerance: the rounding's half step,
     # +-0.5 g and +-0.5 mm, plus 0.1 g and 0.1 mm for OpenRocket's 128-slice integration of the shells
     # against sdps's (0.007 g and 0.01 mm on base-drag-hack's blunt ellipsoid nose). The largest
-    # differences left are 0.48 g (3d-printable, 80.52 g against 0.081 kg) and 0.44 mm
-    # (base-drag-hack with the E12, 89.56 mm against 0.090 m): within the rounding.
+    # differences left are 0.49 g (a-simple-model-rocket with the A8, 64.51 g against 0.065 kg) and
+    # 0.48 mm (simulation-extensions, 1.6415 m against 1.642 m): within the rounding.
     stored = stored_launch_values(design)
     assert stored, design
     for i, mass_kg, cg_m in stored:
