@@ -76,8 +76,13 @@ def fly(design: str, index: int) -> Row:
     except sdps.SdpsError as exc:
         row.error, row.comparable = str(exc), False
         return row
-    row.motor, row.notes = imported.motor, imported.notes
+    row.motor, row.notes = imported.motor, list(imported.notes)
     row.comparable = not any(k in n for n in imported.notes for k in NOT_COMPARABLE)
+    if imported.case.get("stages"):
+        # Staged flights are compared stage by stage in tests/test_openrocket_staged.py.
+        row.notes.append(f"stages: {len(imported.case['stages']) + 1} stages, flown staged (each stage's apogee is "
+                         "compared in docs/validation/openrocket-import.md)")
+        row.comparable = False
     try:
         flight = sdps.simulate(imported.case, record=False)
     except sdps.SdpsError as exc:

@@ -387,11 +387,14 @@ def test_launch_mass_and_cg_match_openrocket(design):
 @needs_shared
 def test_every_other_design_says_why_it_is_not_compared():
     # A design left out of the mass comparison is one whose notes name what sdps leaves out of the
-    # vehicle (stages, pods, a cluster); every design stores its launch values.
+    # vehicle (pods, a cluster), or a staged one; every design stores its launch values.
     for ork in sorted((SHARED / "ork").glob("*.ork")):
         assert stored_launch_values(ork.stem), ork.stem
-        notes = import_ork(ork).notes
-        partial = any(k in n for n in notes for k in NOT_THE_WHOLE_VEHICLE)
+        imported = import_ork(ork)
+        notes = imported.notes
+        # A staged design's budget is its upper stage's (its stack's launch mass is the first row of the
+        # flight, compared in tests/test_openrocket_staged.py).
+        partial = any(k in n for n in notes for k in NOT_THE_WHOLE_VEHICLE) or bool(imported.case.get("stages"))
         assert partial == (ork.stem not in MASS_COMPARABLE), (ork.stem, notes)
 
 

@@ -151,8 +151,13 @@ def _fit_rail_guides(case: dict, notes: list[str]) -> None:
             guides.append((c["position_m"] - half, c["position_m"] + half, c["name"]))
     if not guides:
         return
-    outer = [c for c in comps if c["shape"] not in ("launch_lug", "rail_button", "point_mass", "parachute")]
-    aft_end = max(c["position_m"] + c.get("length_m", 0.0) for c in outer) if outer else 0.0
+    # The vehicle's aft end as the core finds it (the furthest aft station of any component).
+    def aft(c: dict) -> float:
+        points = c.get("points_m") or [[0.0, 0.0]]
+        return c["position_m"] + max(c.get("length_m", 0.0), c.get("root_chord_m", 0.0), max(p[0] for p in points))
+
+    motors = [case.get("motor", {})] + [st.get("motor", {}) for st in case.get("stages", [])]
+    aft_end = max([aft(c) for c in comps] + [m.get("nozzle_exit_station_m", 0.0) for m in motors])
     top = aft_end - rail["length_m"]
     guides.sort()
     if guides[0][0] > top:

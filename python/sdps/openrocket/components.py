@@ -338,11 +338,17 @@ class Converter:
         t = number(el, "thickness", 0.0, where)
         comp = {"name": node.name, "shape": "tube", "position_m": node.x_m, "length_m": node.length_m,
                 "outer_diameter_m": 2 * r, **_radial_offsets(el, where)}
-        if t and not isinstance(t, Auto) and t < r:
-            comp["wall_m"] = t
+        if t == 0.0:
+            # OpenRocket's ring from r to r - t: a zero thickness has no volume, so no mass (not a
+            # solid plug: three-stage-low-power-rocket's interstage couplers).
+            comp["wall_m"] = min(1e-4, 0.5 * r)
+            comp.update(_fill(el, where, override) if override is not None else {"mass_kg": 0.0})
         else:
-            comp["shape"] = "bulkhead"
-        comp.update(_fill(el, where, override))
+            if t and not isinstance(t, Auto) and t < r:
+                comp["wall_m"] = t
+            else:
+                comp["shape"] = "bulkhead"
+            comp.update(_fill(el, where, override))
         cluster = text(el, "clusterconfiguration", "single")
         if cluster not in (None, "single"):
             self.out.notes.append(f"{where}: cluster configuration {cluster!r} (several motor tubes) is flown as one "

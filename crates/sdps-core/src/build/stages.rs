@@ -63,13 +63,16 @@ fn body_case(
         ..AeroConfig::default()
     };
     out.montecarlo = None;
-    if let Some(rail) = out.launch.rail.as_mut() {
-        // Guide stations given for the stack on the pad; a body that starts from a
-        // separation is never on the rail.
-        if !keep(None) || case.stages.iter().all(|s| !keep(Some(s.name.as_str()))) {
-            rail.fore_guide_station_m = None;
-            rail.aft_guide_station_m = None;
-        }
+    // A body that starts from a separation (the upper stage alone, a dropped stage) is
+    // never on the rail: its rail and guides do not apply (its start is the split state).
+    if !keep(None) || case.stages.iter().all(|s| !keep(Some(s.name.as_str()))) {
+        out.launch.rail = None;
+        out.initial = Some(crate::case::InitialConfig {
+            altitude_m: None,
+            velocity_ned_m_s: [0.0; 3],
+            euler_deg: [0.0; 3],
+            body_rates_deg_s: [0.0; 3],
+        });
     }
     out
 }
