@@ -56,6 +56,10 @@ def write_outputs(flight: sdps.Flight, outdir: Path, args: argparse.Namespace) -
         paths = save_flight_plots(flight, outdir / "plots", formats=fmts, dpi=args.dpi, map=not args.no_map,
                                   tiles=args.tiles)
         paths += write_flight_geo(flight, outdir)
+        # A staged flight's dropped stages: their trajectories and landing points, each in its folder.
+        for body in getattr(flight, "bodies", []):
+            if len(body.history):
+                paths += write_flight_geo(body, outdir / "bodies" / body.case_name)
     for w in {str(w.message) for w in caught if issubclass(w.category, UserWarning)}:
         print(f"sdps: note: {w}", file=sys.stderr)
     return paths
