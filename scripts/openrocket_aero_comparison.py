@@ -30,19 +30,37 @@ SHARED = ROOT.parent / "shared" / "validation" / "openrocket"
 
 # OpenRocket's surface finishes (core ...rocketcomponent.ExternalComponent.Finish), roughness in m.
 # Designs with stored time series: (design file, timeseries prefix, simulations to pool).
+# A prefix of None: the series OpenRocket stored inside the design (its first <databranch>).
 DESIGNS = [
     ("a-simple-model-rocket", "A_simple_model_rocket", "Sustainer", [1, 2, 3, 4, 5]),
     ("dual-parachute-deployment", "Dual_parachute_deployment", "Sustainer", [1, 2, 3, 4, 5, 6]),
     ("simulation-extensions", "Simulation_extensions", "Primary_stage", [1]),
+    ("3d-printable-nose-cone-and-fins", None, None, [1, 2, 3, 4, 5]),
+    ("base-drag-hack-short-wide", None, None, [1, 2, 3]),
+    ("chute-release", None, None, [1, 2]),
+    ("tube-fin-rocket", None, None, [1]),
+    ("simulation-scripting", None, None, [1]),
 ]
 
 
-def openrocket_rows(prefix: str, branch: str, sims: list[int]) -> pd.DataFrame:
+def stored_series(design: str, simulation: int) -> pd.DataFrame:
+    """The time series OpenRocket stored inside the design for one simulation (its first branch)."""
+    from sdps.openrocket.document import read_document
+
+    sim = list(read_document(SHARED / "ork" / f"{design}.ork").iter("simulation"))[simulation - 1]
+    branch = sim.find("flightdata").find("databranch")
+    rows = [[float(x) for x in p.text.split(",")] for p in branch.iter("datapoint")]
+    return pd.DataFrame(rows, columns=branch.get("types").split(","))
+
+
+def openrocket_rows(prefix: str | None, branch: str | None, sims: list[int], design: str = "") -> pd.DataFrame:
     """OpenRocket's stored steps in free flight at small incidence (alpha < 5 deg, Mach > 0.1)."""
     frames = []
     for n in sims:
-        f = SHARED / "timeseries" / f"{prefix}__sim{n}__{branch}.csv"
-        df = pd.read_csv(f)
+        if prefix is None:
+            df = stored_series(design, n)
+        else:
+            df = pd.read_csv(SHARED / "timeseries" / f"{prefix}__sim{n}__{branch}.csv")
         frames.append(df.assign(sim=n))
     df = pd.concat(frames, ignore_index=True)
     keep = (df["Mach number"] > 0.1) & (df["Angle of attack"] < math.radians(5.0)) & df["CP location"].notna() \
@@ -57,7 +75,7 @@ def compare(design: str, prefix: str, branch: str, sims: list[int]) -> tuple[pd.
     from sdps.openrocket import import_ork
 
     imported = import_ork(SHARED / "ork" / f"{design}.ork", simulation=sims[0])
-    rows = openrocket_rows(prefix, branch, sims)
+    rows = openrocket_rows(prefix, branch, sims, design)
     altitude = float(rows["Altitude"].median())
     case = dict(imported.case, aerodynamics={"estimate_altitude_m": altitude})
     est = sdps.aero.estimate(case)
