@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 import sdps
@@ -65,12 +66,29 @@ def test_results_and_the_command_line_carry_every_body(tmp_path):
     assert back.bodies[0].summary["apogee_agl_m"] > 100
 
 
-def test_one_body_commands_refuse_a_staged_case_in_one_line():
+def test_a_staged_monte_carlo_gives_every_body_its_landing_ellipse():
+    # Each sample flies the whole staged vehicle: the table has the booster's landing columns beside
+    # the upper stage's, the summary an ellipse per body; a sample is a pure function of (seed, index).
     import tomllib
 
     case = tomllib.loads(EXAMPLE.read_text())
-    case["montecarlo"] = {"samples": 2, "vary": [{"key": "aerodynamics.scale.cd", "dist": "normal", "mean": 1.0,
-                                                  "sd": 0.1}]}
-    with pytest.raises(sdps.InputError) as err:
-        sdps.monte_carlo(sdps.load_case(case, base_dir=EXAMPLE.parent), samples=2)
-    assert str(err.value).startswith("stages:") and "\n" not in str(err.value)
+    case["environment"]["wind"] = {"speed_m_s": 4.0, "from_deg": 270.0}
+    case["montecarlo"] = {"samples": 12, "seed": 3, "vary": [
+        {"key": "aerodynamics.scale.cd", "dist": "normal", "mean": 1.0, "sd": 0.1},
+        {"key": "environment.wind.speed_m_s", "dist": "uniform", "low": 0.0, "high": 8.0},
+        {"key": "environment.wind.from_deg", "dist": "uniform_direction"}]}
+    loaded = sdps.load_case(case, base_dir=EXAMPLE.parent)
+    a = sdps.monte_carlo(loaded, threads=1)
+    b = sdps.monte_carlo(loaded, threads=2)
+    t = a.table
+    assert (t["status"] == "ok").all()
+    for col in ("booster.impact_east_m", "booster.impact_north_m", "booster.apogee_agl_m", "booster.under_canopy"):
+        assert col in t.columns
+    assert t["booster.under_canopy"].all() and not t["under_canopy"].any()  # the sustainer lands ballistic
+    # The booster lands near the pad (under its chute from ~1.6 km), the sustainer ~11 km downrange.
+    assert (t["booster.impact_distance_m"] < t["impact_distance_m"]).all()
+    pd.testing.assert_frame_equal(t, b.table)
+    land = a.summary["bodies_landing"]["booster"]
+    assert land["count"] == 12 and len(land["ellipses"]) == 3
+    text = sdps.dispersion.format_summary(a.summary)
+    assert "booster landing (12 impacts)" in text

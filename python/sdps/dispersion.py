@@ -78,8 +78,17 @@ def ellipse_coverage(points: np.ndarray, coverage: float) -> float:
     return float(np.mean(m2 <= -2.0 * math.log(1.0 - coverage)))
 
 
-def landing(table: pd.DataFrame) -> dict | None:
-    """Landing ellipses and CEP of the samples that reached the ground."""
+def body_names(table: pd.DataFrame) -> list[str]:
+    """A staged vehicle's dropped stages, from their landing columns (``<stage>.impact_east_m``)."""
+    return [c[: -len(".impact_east_m")] for c in table.columns if c.endswith(".impact_east_m")]
+
+
+def landing(table: pd.DataFrame, body: str | None = None) -> dict | None:
+    """Landing ellipses and CEP of the samples that reached the ground (of a dropped stage ``body``)."""
+    if body is not None:
+        prefix = f"{body}."
+        cols = {c: c[len(prefix):] for c in table.columns if c.startswith(prefix)}
+        table = table[list(cols)].rename(columns=cols)
     ok = table[np.isfinite(table["impact_east_m"]) & np.isfinite(table["impact_north_m"])]
     if len(ok) < 3:
         return None
@@ -116,6 +125,9 @@ def summarize(table: pd.DataFrame, inputs: Sequence[str] = (), ellipses: bool = 
     }
     if ellipses:
         summary["landing"] = landing(table)
+        bodies = {b: landing(table, b) for b in body_names(table)}
+        if bodies:
+            summary["bodies_landing"] = bodies
     return summary
 
 
@@ -138,9 +150,12 @@ def format_summary(summary: dict, columns: Sequence[str] = MAIN_OUTCOMES) -> str
     lines.append(f"\nstatus: {status}")
     if summary.get("failures"):
         lines.append("injected failures: " + ", ".join(f"{k}: {v}" for k, v in summary["failures"].items()))
-    land = summary.get("landing")
-    if land:
-        lines.append(f"landing ({land['count']} impacts): mean point {land['mean_east_m']:,.0f} m east, "
+    landings = [("landing", summary.get("landing"))]
+    landings += [(f"{name} landing", v) for name, v in (summary.get("bodies_landing") or {}).items()]
+    for label, land in landings:
+        if not land:
+            continue
+        lines.append(f"{label} ({land['count']} impacts): mean point {land['mean_east_m']:,.0f} m east, "
                      f"{land['mean_north_m']:,.0f} m north of the pad; CEP {land['cep_m']:,.0f} m about it "
                      f"({land['cep_about_pad_m']:,.0f} m about the pad)")
         for e in land["ellipses"]:

@@ -14,6 +14,7 @@ use crate::case::Case;
 use crate::case::MotorKind;
 use crate::error::{SdpsError, SdpsResult};
 use crate::flight::motor::Motor;
+use crate::flight::staging::StagedSetup;
 use crate::flight::{EndReason, FlightSetup, Summary};
 use rayon::prelude::*;
 use serde_json::Value;
@@ -43,6 +44,9 @@ pub struct Plan {
     /// Names of the failure columns (`motor.no_ignition`, `recovery.parachutes.main`, ...).
     pub failure_names: Vec<String>,
     stop_at_max_time: bool,
+    /// A staged case's dropped stages, in the order they separate: each has its
+    /// own landing columns (`<stage>.impact_north_m`, ...).
+    pub body_names: Vec<String>,
 }
 
 /// The values and failures of one sample.
@@ -92,6 +96,9 @@ pub struct SampleResult {
     pub status: Status,
     pub reason: String,
     pub summary: Option<Summary>,
+    /// The dropped stages' summaries, in `Plan::body_names` order (None where
+    /// the flight ended before a stage separated).
+    pub bodies: Vec<Option<Summary>>,
 }
 
 /// A case from a JSON value tree, checked; relative paths resolve against `base_dir`.
@@ -117,7 +124,6 @@ impl Plan {
     /// failure is checked here, and the case is built once with each input at its
     /// mean, so a mistake is reported before any flight runs.
     pub fn monte_carlo(case: &Case, samples: Option<u64>, seed: Option<u64>) -> SdpsResult<Plan> {
-        refuse_stages(case, "a Monte Carlo")?;
         let mut config = case.montecarlo.clone().unwrap_or(MonteCarloConfig {
             samples: 100,
             seed: 0,
@@ -200,13 +206,13 @@ impl Plan {
             samples: config.samples,
             failure_names,
             stop_at_max_time: case.simulation.stop == crate::case::StopCondition::MaxTime,
+            body_names: case.stages.iter().map(|st| st.name.clone()).collect(),
         })
     }
 
     /// A deterministic sweep: every combination of the values given per key
     /// (the last key varies fastest). Each value is tried on the case first.
     pub fn sweep(case: &Case, sets: &[(String, Vec<Value>)]) -> SdpsResult<Plan> {
-        refuse_stages(case, "a sweep")?;
         if sets.is_empty() {
             return Err(SdpsError::Config(
                 "sweep: give at least one KEY=v1,v2,... to vary".into(),
@@ -240,6 +246,7 @@ impl Plan {
             samples,
             failure_names: Vec::new(),
             stop_at_max_time: case.simulation.stop == crate::case::StopCondition::MaxTime,
+            body_names: case.stages.iter().map(|st| st.name.clone()).collect(),
         })
     }
 
@@ -316,11 +323,14 @@ impl Plan {
             status: Status::Ok,
             reason: String::new(),
             summary: None,
+            bodies: Vec::new(),
         };
         let setup = match self.setup_for(&result.draw) {
             Ok(mut s) => {
                 if let Source::Random { seed, .. } = &self.source {
-                    s.env.wind.redraw_turbulence(&mut turbulence_rng(*seed, index));
+                    for one in s.setups_mut() {
+                        one.env.wind.redraw_turbulence(&mut turbulence_rng(*seed, index));
+                    }
                 }
                 s
             }
@@ -344,6 +354,17 @@ impl Plan {
                     result.reason = flight.end_reason.describe();
                 }
                 result.summary = Some(flight.summary);
+                result.bodies = self
+                    .body_names
+                    .iter()
+                    .map(|name| {
+                        flight
+                            .bodies
+                            .iter()
+                            .find(|b| &b.summary.name == name)
+                            .map(|b| b.summary.clone())
+                    })
+                    .collect();
             }
             Err(payload) => {
                 result.status = Status::Panicked;
@@ -358,13 +379,15 @@ impl Plan {
     }
 
     /// The flight setup of a draw: the case with the values set, built, with its failures.
-    fn setup_for(&self, draw: &Draw) -> SdpsResult<FlightSetup> {
+    fn setup_for(&self, draw: &Draw) -> SdpsResult<SampleSetup> {
         let mut tree = self.base.clone();
         for (key, v) in self.keys.iter().zip(&draw.inputs) {
             key.set(&mut tree, v.clone());
         }
         let case = case_from_value(tree, &self.base_dir)?;
-        let mut setup = FlightSetup::from_case(&case)?;
+        let mut sample = SampleSetup::from_case(&case)?;
+        // Failures are of the case's [motor] and [recovery]: the upper stage's.
+        let setup = sample.upper_mut();
         if let Source::Random { failures, .. } = &self.source {
             let mut no_ignition = false;
             for ((_, kind), &occurs) in failures.iter().zip(&draw.failed) {
@@ -378,9 +401,9 @@ impl Plan {
                     }
                 }
             }
-            apply_motor_failures(&mut setup, no_ignition, draw.burn_fraction);
+            apply_motor_failures(setup, no_ignition, draw.burn_fraction);
         }
-        Ok(setup)
+        Ok(sample)
     }
 
     /// Flies the samples `indices` on `threads` threads (0: one per core), in index order.
@@ -413,16 +436,42 @@ pub fn turbulence_rng(seed: u64, index: u64) -> rand_chacha::ChaCha8Rng {
     rng
 }
 
-/// Dispersions fly one body per sample: a staged case is refused in one line
-/// (its bodies' landing columns are not in the per-flight table yet).
-fn refuse_stages(case: &Case, what: &str) -> SdpsResult<()> {
-    if case.stages.is_empty() {
-        return Ok(());
+/// The models of one sample: one body, or a staged vehicle's phases and dropped stages.
+enum SampleSetup {
+    One(Box<FlightSetup>),
+    Staged(Box<StagedSetup>),
+}
+
+impl SampleSetup {
+    fn from_case(case: &Case) -> SdpsResult<Self> {
+        Ok(if case.stages.is_empty() {
+            SampleSetup::One(Box::new(FlightSetup::from_case(case)?))
+        } else {
+            SampleSetup::Staged(Box::new(crate::build::stages::staged_setup(case)?))
+        })
     }
-    Err(SdpsError::Config(format!(
-        "stages: {what} of a staged case is not supported yet ({} stages; sdps run and sdps.simulate fly it)",
-        case.stages.len() + 1
-    )))
+
+    /// The setup of the case's own [motor] and [recovery] (a staged vehicle's upper stage).
+    fn upper_mut(&mut self) -> &mut FlightSetup {
+        match self {
+            SampleSetup::One(s) => s,
+            SampleSetup::Staged(s) => s.phases.last_mut().expect("a staged setup has its upper stage"),
+        }
+    }
+
+    fn setups_mut(&mut self) -> Vec<&mut FlightSetup> {
+        match self {
+            SampleSetup::One(s) => vec![s.as_mut()],
+            SampleSetup::Staged(s) => s.phases.iter_mut().chain(s.dropped.iter_mut()).collect(),
+        }
+    }
+
+    fn run(&self, record: bool) -> crate::flight::Flight {
+        match self {
+            SampleSetup::One(s) => s.run(record),
+            SampleSetup::Staged(s) => s.run(record),
+        }
+    }
 }
 
 /// Applies the motor failures of a sample: a motor that does not ignite gives no
@@ -449,7 +498,7 @@ fn trial(base: &Value, base_dir: &Path, key: &KeyPath, value: Value) -> SdpsResu
     let mut tree = base.clone();
     key.set(&mut tree, value);
     let case = case_from_value(tree, base_dir)?;
-    FlightSetup::from_case(&case).map(|_| ())
+    SampleSetup::from_case(&case).map(|_| ())
 }
 
 fn number(x: f64) -> Value {

@@ -47,6 +47,17 @@ pub const OUTCOMES: &[Outcome] = &[
     ("max_horizontal_distance_m", |s| Some(s.max_horizontal_distance_m)),
 ];
 
+/// The outcome columns of a dropped stage (its apogee and landing point).
+pub const BODY_OUTCOMES: &[Outcome] = &[
+    ("apogee_agl_m", |s| s.apogee_agl_m),
+    ("impact_latitude_deg", |s| s.impact_latitude_deg),
+    ("impact_longitude_deg", |s| s.impact_longitude_deg),
+    ("impact_east_m", |s| s.impact_east_m),
+    ("impact_north_m", |s| s.impact_north_m),
+    ("impact_distance_m", |s| s.impact_distance_m),
+    ("impact_speed_m_s", |s| s.impact_speed_m_s),
+];
+
 /// The table of `results` (in their order) for `plan`.
 pub fn table(plan: &Plan, results: &[SampleResult]) -> Vec<(String, Column)> {
     let mut cols = Vec::new();
@@ -116,6 +127,40 @@ pub fn table(plan: &Plan, results: &[SampleResult]) -> Vec<(String, Column)> {
                 .collect(),
         ),
     ));
+    // A staged vehicle's dropped stages: their landing columns, `<stage>.<outcome>`.
+    for (k, body) in plan.body_names.iter().enumerate() {
+        for (name, get) in BODY_OUTCOMES {
+            cols.push((
+                format!("{body}.{name}"),
+                Column::F64(
+                    results
+                        .iter()
+                        .map(|r| {
+                            r.bodies
+                                .get(k)
+                                .and_then(Option::as_ref)
+                                .and_then(get)
+                                .unwrap_or(f64::NAN)
+                        })
+                        .collect(),
+                ),
+            ));
+        }
+        cols.push((
+            format!("{body}.under_canopy"),
+            Column::Bool(
+                results
+                    .iter()
+                    .map(|r| {
+                        r.bodies
+                            .get(k)
+                            .and_then(Option::as_ref)
+                            .is_some_and(|s| s.under_canopy_at_end)
+                    })
+                    .collect(),
+            ),
+        ));
+    }
     // How often each warning was given in each flight (see flight::warnings).
     for code in WARNING_CODES {
         cols.push((
