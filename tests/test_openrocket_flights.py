@@ -118,11 +118,12 @@ def test_every_design_imports_and_every_simulation_flies(all_rows):
     assert len({r.design for r in rows}) == 17
     failed = [(r.design, r.simulation, r.error) for r in rows if r.error]
     assert not failed, failed
-    # At least 80 % of the comparable flights within 2 % of OpenRocket's apogee (the others are
-    # explained in docs/validation/openrocket-import.md).
+    # The issue asks for 80 % of the comparable flights within 2 % of OpenRocket's apogee; all 24 are
+    # (the largest is 0.9 %, within the ~1 % that OpenRocket's unseeded 10 % turbulence leaves), so the
+    # test holds all of them: a regression in any one design fails it.
     comparable = [r for r in rows if r.comparable]
     within = [r for r in comparable if abs(script.deviation(r, "maxaltitude")) <= 0.02]
-    assert len(comparable) >= 24 and len(within) >= 0.8 * len(comparable), (len(within), len(comparable))
+    assert len(comparable) >= 24 and len(within) == len(comparable), (len(within), len(comparable))
 
 
 def test_every_comparable_flight_within_five_percent(all_rows):
