@@ -92,3 +92,12 @@ def test_a_staged_monte_carlo_gives_every_body_its_landing_ellipse():
     assert land["count"] == 12 and len(land["ellipses"]) == 3
     text = sdps.dispersion.format_summary(a.summary)
     assert "booster landing (12 impacts)" in text
+    # Both bodies' impacts and ellipses on one map (the range-safety view): the booster is a run of its own.
+    from sdps.dispersion_plots import body_runs
+
+    runs = body_runs(t, a.summary)
+    assert [r[0] for r in runs] == ["booster"] and len(runs[0][1]) == 12
+    assert runs[0][1]["impact_east_m"].tolist() == t["booster.impact_east_m"].tolist()
+    fig = a.plot_dispersion(map=False)
+    labels = [h.get_label() for h in fig.axes[0].get_legend().legend_handles]
+    assert any(lab.startswith("booster: 12 impacts") for lab in labels), labels

@@ -28,7 +28,7 @@ from sdps.plots import NoDataError, _limits, _wind_arrow, save_figures, site_axe
 
 __all__ = ["impact_points", "launch_site", "resolve_ellipses", "histogram", "apogee_histogram",
            "landing_distance_histogram", "dispersion_map", "plot_dispersion", "descent_overlay",
-           "save_monte_carlo_plots"]
+           "save_monte_carlo_plots", "body_runs"]
 
 _RUN_COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"]
 _ELLIPSE_STYLES = {0.5: "-", 0.95: "--", 0.997: ":"}
@@ -272,6 +272,21 @@ def descent_overlay(flights: Mapping[str, object] | Sequence[tuple[str, object]]
     return fig if fig is not None else ax.figure
 
 
+def body_runs(table, summary: Mapping | None) -> list[tuple[str, pd.DataFrame, dict]]:
+    """A staged Monte Carlo's dropped stages as runs of :func:`dispersion_map`: each stage's
+    ``<stage>.impact_*`` columns as its table (with the samples' status), over the same launch site."""
+    from sdps.dispersion import body_names
+
+    table = _table(table)
+    out = []
+    for body in body_names(table):
+        prefix = f"{body}."
+        cols = {c: c[len(prefix):] for c in table.columns if c.startswith(prefix)}
+        t = table[["status", *cols]].rename(columns=cols)
+        out.append((body, t, {k: v for k, v in (summary or {}).items() if k != "ellipses"}))
+    return out
+
+
 def save_monte_carlo_plots(table, summary, outdir, formats: Iterable[str] = ("png", "svg"), dpi: int = 100,
                            map: bool = True, tiles: bool = False, nominal: Mapping | None = None,
                            wind_m_s: tuple[float, float] | None = None, compare: Sequence | None = None) -> list[Path]:
@@ -280,10 +295,14 @@ def save_monte_carlo_plots(table, summary, outdir, formats: Iterable[str] = ("pn
     outdir.mkdir(parents=True, exist_ok=True)
     formats = [f.lower().lstrip(".") for f in formats]
     nom = nominal or {}
+    # A staged vehicle: every dropped stage's impacts and ellipses on the same map (range safety).
+    bodies = body_runs(table, summary)
+    runs = list(compare or []) + bodies
+    label = "upper stage" if bodies else ""
     makers = [
         ("apogee_histogram", lambda: apogee_histogram(table, nom.get("apogee_agl_m"))),
         ("landing_distance_histogram", lambda: landing_distance_histogram(table, nom.get("impact_distance_m"))),
-        ("dispersion_map", lambda: plot_dispersion(table, summary, compare=compare, map=map, tiles=tiles,
+        ("dispersion_map", lambda: plot_dispersion(table, summary, label=label, compare=runs, map=map, tiles=tiles,
                                                    nominal=nominal, wind_m_s=wind_m_s)),
     ]
     return save_figures(makers, outdir, formats, dpi)

@@ -92,6 +92,8 @@ class MonteCarloResult:
         from sdps import dispersion_plots
 
         others = [(name, r.table, r.summary) for name, r in (compare or [])]
+        # A staged vehicle's dropped stages land on the same map.
+        others += dispersion_plots.body_runs(self.table, self.summary)
         return dispersion_plots.plot_dispersion(self.table, self.summary, label=label or self.summary.get("case", ""),
                                                 compare=others or None, **kwargs)
 
