@@ -101,3 +101,23 @@ def test_a_staged_monte_carlo_gives_every_body_its_landing_ellipse():
     fig = a.plot_dispersion(map=False)
     labels = [h.get_label() for h in fig.axes[0].get_legend().legend_handles]
     assert any(lab.startswith("booster: 12 impacts") for lab in labels), labels
+
+
+def test_a_booster_parachute_failure_is_a_failure_of_that_stage():
+    # [[montecarlo.fail]] what = "stages.booster.recovery.parachutes.booster_main": in the samples where
+    # it occurs the booster lands ballistic, in the others under its canopy; the upper stage is untouched.
+    import tomllib
+
+    case = tomllib.loads(EXAMPLE.read_text())
+    case["montecarlo"] = {"samples": 10, "seed": 5,
+                          "vary": [{"key": "aerodynamics.scale.cd", "dist": "normal", "mean": 1.0, "sd": 0.05}],
+                          "fail": [{"what": "stages.booster.recovery.parachutes.booster_main", "probability": 0.5}]}
+    t = sdps.monte_carlo(sdps.load_case(case, base_dir=EXAMPLE.parent), threads=1).table
+    failed = t["fail.stages.booster.recovery.parachutes.booster_main"].astype(bool)
+    assert 0 < failed.sum() < len(t)
+    assert (t["booster.under_canopy"] == ~failed).all()
+    assert (t.loc[failed, "booster.impact_speed_m_s"] > 3 * t.loc[~failed, "booster.impact_speed_m_s"].max()).all()
+    bad = dict(case, montecarlo={**case["montecarlo"], "fail": [{"what": "stages.booster.recovery.parachutes.nope",
+                                                                 "probability": 0.5}]})
+    with pytest.raises(sdps.InputError, match="stages.booster.recovery.parachutes.booster_main"):
+        sdps.monte_carlo(sdps.load_case(bad, base_dir=EXAMPLE.parent), threads=1)

@@ -115,6 +115,12 @@ pub enum FailureKind {
     },
     /// Index of the parachute in `recovery.parachutes`.
     Parachute(usize),
+    /// A lower stage's parachute: the stage's index in `[[stages]]` and the
+    /// parachute's in its `recovery.parachutes`.
+    StageParachute {
+        stage: usize,
+        index: usize,
+    },
 }
 
 /// A distribution with checked, complete parameters.
@@ -268,7 +274,13 @@ fn missing(field: &str, name: &str) -> SdpsError {
 
 impl FailureConfig {
     /// Checks the probability and names the failure; `parachutes` are the case's parachute names.
-    pub fn resolve(&self, field: &str, parachutes: &[String]) -> SdpsResult<FailureKind> {
+    /// `parachutes`: the case's; `stages`: each lower stage's name and parachutes.
+    pub fn resolve(
+        &self,
+        field: &str,
+        parachutes: &[String],
+        stages: &[(String, Vec<String>)],
+    ) -> SdpsResult<FailureKind> {
         if !(self.probability.is_finite() && (0.0..=1.0).contains(&self.probability)) {
             return Err(SdpsError::invalid(
                 format!("{field}.probability"),
@@ -305,6 +317,37 @@ impl FailureConfig {
                 })
             }
             other => {
+                // stages.<stage>.recovery.parachutes.<name>: a lower stage's parachute.
+                if let Some(rest) = other.strip_prefix("stages.") {
+                    fractions_unused()?;
+                    let found = stages.iter().enumerate().find_map(|(k, (stage, chutes))| {
+                        let name = rest
+                            .strip_prefix(stage.as_str())?
+                            .strip_prefix(".recovery.parachutes.")?;
+                        chutes
+                            .iter()
+                            .position(|p| p == name)
+                            .map(|index| FailureKind::StageParachute { stage: k, index })
+                    });
+                    return found.ok_or_else(|| {
+                        let known: Vec<String> = stages
+                            .iter()
+                            .flat_map(|(st, chutes)| {
+                                chutes
+                                    .iter()
+                                    .map(move |c| format!("stages.{st}.recovery.parachutes.{c}"))
+                            })
+                            .collect();
+                        SdpsError::Config(format!(
+                            "{field}.what = \"{other}\": the case has no such stage parachute (it has: {})",
+                            if known.is_empty() {
+                                "none".to_string()
+                            } else {
+                                known.join(", ")
+                            }
+                        ))
+                    });
+                }
                 if let Some(name) = other.strip_prefix("recovery.parachutes.") {
                     fractions_unused()?;
                     return parachutes
@@ -323,8 +366,8 @@ impl FailureConfig {
                         });
                 }
                 Err(SdpsError::Config(format!(
-                    "{field}.what = \"{other}\": expected \"motor.no_ignition\", \"motor.early_burnout\" or \
-                     \"recovery.parachutes.<name>\""
+                    "{field}.what = \"{other}\": expected \"motor.no_ignition\", \"motor.early_burnout\", \
+                     \"recovery.parachutes.<name>\" or \"stages.<stage>.recovery.parachutes.<name>\""
                 )))
             }
         }

@@ -172,11 +172,21 @@ impl Plan {
             dists.push(dist);
         }
         let parachutes: Vec<String> = case.recovery.parachutes.iter().map(|p| p.name.clone()).collect();
+        let stage_parachutes: Vec<(String, Vec<String>)> = case
+            .stages
+            .iter()
+            .map(|st| {
+                (
+                    st.name.clone(),
+                    st.recovery.parachutes.iter().map(|p| p.name.clone()).collect(),
+                )
+            })
+            .collect();
         let mut failures = Vec::new();
         let mut failure_names = Vec::new();
         for (i, f) in config.fail.iter().enumerate() {
             let field = format!("montecarlo.fail[{i}]");
-            let kind = f.resolve(&field, &parachutes)?;
+            let kind = f.resolve(&field, &parachutes, &stage_parachutes)?;
             if matches!(kind, FailureKind::NoIgnition | FailureKind::EarlyBurnout { .. })
                 && case.motor.kind == MotorKind::None
             {
@@ -386,22 +396,26 @@ impl Plan {
         }
         let case = case_from_value(tree, &self.base_dir)?;
         let mut sample = SampleSetup::from_case(&case)?;
-        // Failures are of the case's [motor] and [recovery]: the upper stage's.
-        let setup = sample.upper_mut();
         if let Source::Random { failures, .. } = &self.source {
             let mut no_ignition = false;
             for ((_, kind), &occurs) in failures.iter().zip(&draw.failed) {
                 match kind {
                     FailureKind::NoIgnition => no_ignition |= occurs,
                     FailureKind::EarlyBurnout { .. } => {}
+                    // The case's [motor] and [recovery] are the upper stage's.
                     FailureKind::Parachute(i) => {
                         if occurs {
-                            setup.parachutes[*i].works = false;
+                            sample.upper_mut().parachutes[*i].works = false;
+                        }
+                    }
+                    FailureKind::StageParachute { stage, index } => {
+                        if let (true, SampleSetup::Staged(s)) = (occurs, &mut sample) {
+                            s.dropped[*stage].parachutes[*index].works = false;
                         }
                     }
                 }
             }
-            apply_motor_failures(setup, no_ignition, draw.burn_fraction);
+            apply_motor_failures(sample.upper_mut(), no_ignition, draw.burn_fraction);
         }
         Ok(sample)
     }
