@@ -8,15 +8,18 @@
 //! (rail exit, apogee, altitude deployments, impact) are located on the last
 //! step with the integrator's dense output to 1e-6 s. The integrator restarts
 //! after every event, so no step straddles a discontinuity.
+//!
+//! What each event changes is in [`events`]; a staged flight's separations
+//! and the dropped stages' flights in [`stages`].
 
 use super::constraints::{DescentSystem, RailSystem};
 use super::events::FlightEvent;
 use super::history::{self, History, Phase, WIDTH};
 use super::hybrid::{HybridPropulsion, HYBRID_FLIGHT_STATES};
-use super::motor::{BurnPhase, Motor};
+use super::motor::Motor;
 use super::recovery::DeployTrigger;
-use super::staging::{self, SeparationRule, StagedSetup};
-use super::summary::{Deployment, EndReason, Event, Summary};
+use super::staging::{SeparationRule, StagedSetup};
+use super::summary::{EndReason, Event, Summary};
 use super::tipoff::{TipOffStart, TipOffSystem};
 use super::warnings;
 use super::{Flight, FlightSetup, FlightWarning};
@@ -52,6 +55,10 @@ const MAX_HISTORY_ROWS: usize = 2_000_000;
 /// A speed no sounding rocket reaches, m/s (four times the Earth's escape
 /// speed): beyond it the integration has diverged.
 const MAX_SPEED_M_S: f64 = 45_000.0;
+
+mod events;
+mod stages;
+pub(crate) use stages::{run_from_state, run_phases, Separated};
 
 impl FlightSetup {
     fn propulsion(&self) -> &dyn Propulsion {
@@ -170,41 +177,6 @@ struct Runner<'a> {
     start_state: Option<(f64, Vec<f64>)>,
 }
 
-/// A stage dropped at a separation, to be flown on from there.
-pub(crate) struct Separated {
-    pub stage: usize,
-    pub time_s: f64,
-    pub state: Vec<f64>,
-    pub motor: Option<Motor>,
-    pub burnt_out: bool,
-}
-
-/// Flies a staged flight's phases to the end; returns the flight of the upper
-/// stage (from the pad) and the dropped stages to fly on.
-pub(crate) fn run_phases(staged: &StagedSetup, record: bool) -> (Flight, Vec<Separated>) {
-    let mut runner = Runner::new(&staged.phases[0], record);
-    runner.staged = Some(staged);
-    // The flight is the upper stage's, from the pad: it carries the case's name.
-    if let Some(upper) = staged.phases.last() {
-        runner.summary.name = upper.name.clone();
-    }
-    runner.arm_separation();
-    runner.run_inner()
-}
-
-/// Flies a dropped stage from its separation: the setup's models from (t, y),
-/// with the motor as it was then.
-pub(crate) fn run_from_state(setup: &FlightSetup, dropped: Separated, record: bool) -> Flight {
-    let mut runner = Runner::new(setup, record);
-    runner.mode = Mode::Free;
-    runner.motor = dropped.motor;
-    runner.hybrid = runner.motor.as_ref().and_then(Motor::hybrid).cloned();
-    runner.burnout_done = dropped.burnt_out || runner.motor.is_none();
-    runner.runout_done = runner.burnout_done || runner.hybrid.is_none();
-    runner.start_state = Some((dropped.time_s, dropped.state));
-    runner.run_inner().0
-}
-
 impl<'a> Runner<'a> {
     fn new(setup: &'a FlightSetup, record: bool) -> Self {
         let (rail_start_ecef, rail_dir_ecef) = match &setup.start {
@@ -260,86 +232,6 @@ impl<'a> Runner<'a> {
             stage_warnings: Vec::new(),
             start_state: None,
         }
-    }
-
-    /// The separation of the current phase, if it has one.
-    fn separation(&self) -> Option<&'a staging::Separation> {
-        self.staged.and_then(|s| s.separations.get(self.phase_index))
-    }
-
-    /// Schedules the current phase's separation when its time is known now.
-    fn arm_separation(&mut self) {
-        self.separation_due_s = match self.separation() {
-            Some(sep) => match sep.rule {
-                SeparationRule::AtTime(t) => Some(t + sep.delay_s),
-                _ => None,
-            },
-            None => None,
-        };
-    }
-
-    /// At a separation: the dropped stage is kept to fly on, the flight goes on
-    /// with the next phase's models; returns the next phase's state.
-    fn separate(&mut self, t: f64, y: &[f64]) -> Vec<f64> {
-        let staged = self.staged.expect("a separation needs a staged setup");
-        let k = self.phase_index;
-        let (next, dropped, sep) = (&staged.phases[k + 1], &staged.dropped[k], &staged.separations[k]);
-        let e = self.evaluate(t, y, None);
-        let mut next_motor = next.motor.clone();
-        if let (Some(m), Some(delay)) = (next_motor.as_mut(), staged.ignite_after_separation[k]) {
-            m.set_ignition_time_s(t + delay);
-        }
-        let propulsion = next_motor
-            .as_ref()
-            .map_or(&NoThrust as &dyn Propulsion, |m| m.as_propulsion());
-        let mut next_states = vec![0.0; propulsion.state_count()];
-        propulsion.initial_states(&mut next_states);
-        let upper_sample = next_motor.as_ref().map(Motor::ignition_sample).unwrap_or_default();
-        let parts = staging::split(
-            t,
-            y,
-            &e.mass,
-            next.mass.as_ref(),
-            &next_states,
-            &upper_sample,
-            dropped.mass.as_ref(),
-            &e.propulsion,
-            staged.dropped_origin_m[k],
-            sep.impulse_n_s,
-        );
-        if parts.mass_mismatch > 1e-6 {
-            self.stage_warnings.push(FlightWarning {
-                code: "stage_mass_mismatch".into(),
-                message: format!(
-                    "at the separation of {}: the stack weighs {:.4} kg, the parts {:.4} + {:.4} kg",
-                    sep.stage, e.mass.mass_kg, parts.upper_mass_kg, parts.dropped_mass_kg
-                ),
-                time_s: Some(t),
-            });
-        }
-        self.event(&format!("separation_{}", sep.stage), t, y);
-        self.separated.push(Separated {
-            stage: k,
-            time_s: t,
-            state: parts.dropped,
-            motor: self.motor.clone(),
-            burnt_out: self.burnout_done,
-        });
-        self.setup = next;
-        self.phase_index = k + 1;
-        self.motor = next_motor;
-        self.hybrid = self.motor.as_ref().and_then(Motor::hybrid).cloned();
-        self.burnout_done = self.motor.is_none();
-        self.runout_done = self.hybrid.is_none();
-        self.ignition_checked = false;
-        self.deployed = vec![false; next.parachutes.len()];
-        self.scheduled_deploy = vec![None; next.parachutes.len()];
-        self.cds_m2 = 0.0;
-        self.cys_m2 = 0.0;
-        self.arm_separation();
-        let mut state = parts.upper;
-        state.extend(next_states);
-        state
     }
 
     fn six(&self) -> SixDof<'_> {
@@ -950,171 +842,6 @@ impl<'a> Runner<'a> {
         Some(format!(
             "integration diverged at t = {t:.6} s: {what} after a step of {step_s:.3e} s; {remedy}"
         ))
-    }
-
-    /// Handles a located state event; returns the end reason when the flight ends.
-    fn handle_state_event(&mut self, event: FlightEvent, t: f64, y: &[f64]) -> Option<EndReason> {
-        match event {
-            FlightEvent::ForeGuideExit => {
-                let (_, speed) = self.rail_system().travel(t, y);
-                self.summary.fore_guide_exit_time_s = Some(t);
-                self.summary.fore_guide_exit_speed_m_s = Some(speed);
-                let guides = self.guides.expect("a forward guide exit needs the rail guides");
-                let start = TipOffStart::at(&self.six(), self.rail_dir_ecef, guides.aft_station_m, t, y);
-                self.tip_off = Some(start);
-                self.mode = Mode::TipOff;
-                self.event(FlightEvent::ForeGuideExit.name(), t, y);
-            }
-            FlightEvent::RailExit => {
-                self.record_tip_off_end(t, y);
-                // The CG's speed along the rail (its speed, but for the tip-off's
-                // small motion across the rail).
-                let (_, speed) = self.rail_system().travel(t, y);
-                self.summary.rail_exit_time_s = Some(t);
-                self.summary.rail_exit_speed_m_s = Some(speed);
-                self.mode = Mode::Free;
-                let e = self.evaluate(t, y, None);
-                self.summary.static_margin_at_rail_exit_cal = self.static_margin_cal(&e);
-                self.event(FlightEvent::RailExit.name(), t, y);
-            }
-            FlightEvent::Apogee => {
-                self.apogee_done = true;
-                let e = self.evaluate(t, y, None);
-                self.summary.apogee_time_s = Some(t);
-                self.summary.apogee_msl_m = Some(e.local.altitude_m);
-                self.summary.apogee_agl_m = Some(e.local.altitude_m - self.setup.pad.geo.altitude_m);
-                self.summary.apogee_latitude_deg = Some(e.local.geo().latitude_deg);
-                self.summary.apogee_longitude_deg = Some(e.local.geo().longitude_deg);
-                self.event(FlightEvent::Apogee.name(), t, y);
-                for (i, p) in self.setup.parachutes.iter().enumerate() {
-                    if p.trigger == DeployTrigger::Apogee && p.works {
-                        self.scheduled_deploy[i] = Some(t + p.delay_s);
-                    }
-                }
-                self.deploy_due(t, y);
-            }
-            FlightEvent::DeployAltitude => {
-                let agl = self.agl(t, y);
-                for (i, p) in self.setup.parachutes.iter().enumerate() {
-                    if !self.deployed[i]
-                        && p.works
-                        && p.trigger == DeployTrigger::Altitude
-                        && self.scheduled_deploy[i].is_none()
-                        && agl <= p.altitude_agl_m + 1e-6
-                    {
-                        self.scheduled_deploy[i] = Some(t + p.delay_s);
-                    }
-                }
-                self.deploy_due(t, y);
-            }
-            FlightEvent::FellBackOnRail => {
-                self.record_tip_off_end(t, y);
-                self.event(FlightEvent::FellBackOnRail.name(), t, y);
-                return Some(EndReason::FellBackOnRail);
-            }
-            FlightEvent::Impact => {
-                self.event(FlightEvent::Impact.name(), t, y);
-                return Some(EndReason::Impact);
-            }
-            FlightEvent::Burnout => self.record_burnout(t, y),
-            FlightEvent::SeparationAltitude => {
-                let delay = self.separation().map_or(0.0, |s| s.delay_s);
-                self.separation_due_s = Some(t + delay);
-                self.pending_split |= delay <= 0.0;
-            }
-            FlightEvent::LiquidRunout => {
-                self.runout_done = true;
-                self.summary.liquid_runout_time_s = Some(t);
-                self.event(FlightEvent::LiquidRunout.name(), t, y);
-            }
-        }
-        None
-    }
-
-    /// At the end of a tip-off (the rail exit, or sliding back), the pitch and
-    /// yaw rate relative to the Earth and the angle the body axis turned
-    /// through since the forward guide left.
-    fn record_tip_off_end(&mut self, t: f64, y: &[f64]) {
-        let (Mode::TipOff, Some(start)) = (self.mode, self.tip_off) else {
-            return;
-        };
-        let (rate_deg_s, turned_deg) = start.measure(&self.setup.env.earth, t, y);
-        self.summary.tip_off_rate_deg_s = Some(rate_deg_s);
-        self.summary.tip_off_attitude_change_deg = Some(turned_deg);
-        self.tracked.tip_off_end_time_s = Some(t);
-    }
-
-    /// Handles events at a scheduled time; returns true when something changed.
-    fn handle_time_events(&mut self, t: f64, y: &[f64]) -> bool {
-        let mut changed = false;
-        if let Some(Motor::Curve(m)) = &mut self.motor {
-            if m.phase == BurnPhase::BeforeIgnition && t >= m.ignition_time_s - 1e-12 {
-                m.phase = BurnPhase::Burning;
-            }
-        }
-        if let Some(m) = &self.motor {
-            let due = m.scheduled_burnout_time_s().is_some_and(|tb| t >= tb - 1e-12);
-            if !self.burnout_done && due {
-                if let Some(Motor::Curve(live)) = &mut self.motor {
-                    live.phase = BurnPhase::BurntOut;
-                }
-                self.record_burnout(t, y);
-            }
-            changed = true; // thrust kinks and ignition restart the integrator
-        }
-        changed |= self.deploy_due(t, y);
-        if self.separation_due_s.is_some_and(|at| t >= at - 1e-12) {
-            self.pending_split = true;
-            changed = true;
-        }
-        changed
-    }
-
-    fn record_burnout(&mut self, t: f64, y: &[f64]) {
-        self.burnout_done = true;
-        let e = self.evaluate(t, y, None);
-        self.summary.burnout_time_s = Some(t);
-        self.summary.burnout_speed_m_s = Some(e.local.v_rel_ned_m_s.norm());
-        self.summary.burnout_altitude_agl_m = Some(e.local.altitude_m - self.setup.pad.geo.altitude_m);
-        self.summary.burnout_mach = Some(e.mach);
-        self.event(FlightEvent::Burnout.name(), t, y);
-        if let Some(sep) = self.separation().filter(|s| s.rule == SeparationRule::AfterBurnout) {
-            self.separation_due_s = Some(t + sep.delay_s);
-            self.pending_split |= sep.delay_s <= 0.0;
-        }
-    }
-
-    /// Deploys every parachute whose time has come; returns true if any did.
-    fn deploy_due(&mut self, t: f64, y: &[f64]) -> bool {
-        let mut any = false;
-        for i in 0..self.setup.parachutes.len() {
-            let p = &self.setup.parachutes[i];
-            if self.deployed[i] || !p.works {
-                continue;
-            }
-            let due = match (p.trigger, self.scheduled_deploy[i]) {
-                (_, Some(at)) => t >= at - 1e-9,
-                (DeployTrigger::Time, None) => t >= p.time_s + p.delay_s - 1e-9,
-                _ => false,
-            };
-            if due {
-                self.deployed[i] = true;
-                self.cds_m2 += p.cds_m2;
-                self.cys_m2 += p.cys_m2;
-                let e = self.evaluate(t, y, None);
-                self.summary.deployments.push(Deployment {
-                    name: p.name.clone(),
-                    time_s: t,
-                    altitude_agl_m: e.local.altitude_m - self.setup.pad.geo.altitude_m,
-                    speed_m_s: e.local.v_rel_ned_m_s.norm(),
-                });
-                self.mode = Mode::Descent;
-                let name = format!("deploy_{}", p.name);
-                self.event(&name, t, y);
-                any = true;
-            }
-        }
-        any
     }
 
     fn finish(mut self, t: f64, y: &[f64], reason: EndReason) -> Flight {
