@@ -84,12 +84,29 @@ fn hybrid_parts(case: &Case) -> SdpsResult<(Vec<PropellantPart>, f64, f64)> {
 /// The mass model of a checked case (see the module docs for the decision).
 pub fn mass(case: &Case) -> SdpsResult<VehicleMass> {
     let mut dry = dry_vehicle(case)?;
-    // A curve motor's hardware stays with the vehicle through the flight.
-    if let Some(hardware) = super::curve_motor::hardware(case)? {
+    // A curve motor's hardware stays with the vehicle through the flight (a
+    // set's is placed motor by motor below).
+    if let Some(hardware) = super::curve_motor::hardware(case)?.filter(|_| !super::motor_set::is_motor_set(case)) {
         dry = dry + hardware.body;
     }
     if case.motor.kind == MotorKind::None {
         return Ok(VehicleMass::dry_only(dry));
+    }
+    if super::motor_set::is_motor_set(case) {
+        if vehicle_parts(case)?.is_some_and(|p| p.holds_propellant()) {
+            return Err(SdpsError::Config(
+                "vehicle.components: a fuel grain or oxidizer tank component with a set of motors \
+                 (motors, motor.count or an air start): give each motor its propellant instead"
+                    .into(),
+            ));
+        }
+        let (hardware, parts) = super::motor_set::motor_set_mass(case)?;
+        return Ok(VehicleMass {
+            dry: dry + hardware,
+            parts,
+            oxidizer_mass_kg: 0.0,
+            fuel_mass_kg: 0.0,
+        });
     }
     if case.motor.kind == MotorKind::Hybrid {
         let (parts, oxidizer, fuel) = hybrid_parts(case)?;

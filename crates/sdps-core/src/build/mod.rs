@@ -9,6 +9,7 @@ mod aero;
 pub mod curve_motor;
 mod mass;
 pub mod motor;
+pub mod motor_set;
 pub mod parts;
 pub mod stages;
 
@@ -81,6 +82,7 @@ impl Case {
         self.validate_vehicle()?;
         self.validate_aerodynamics()?;
         self.validate_motor(motor::validate_hybrid)?;
+        motor_set::check_motor_set(self)?;
         self.validate_recovery()?;
         // Components last: their propellant is checked against the motor section.
         vehicle_parts(self)?;
@@ -446,8 +448,17 @@ fn thrust_direction(m: &MotorConfig) -> Vector3<f64> {
     Vector3::new(pitch.cos() * yaw.cos(), yaw.sin(), -pitch.sin() * yaw.cos()).normalize()
 }
 
-/// The motor, or None for a case without one.
+/// The motor, or None for a case without one: the single motor, or the set
+/// of motors of a case with several, a cluster or an air start ([`motor_set`]).
 pub fn motor(case: &Case) -> SdpsResult<Option<Motor>> {
+    if motor_set::is_motor_set(case) {
+        return Ok(Some(Motor::Set(motor_set::motor_set(case)?)));
+    }
+    single_motor(case)
+}
+
+/// The case's `[motor]` as the one motor of the flight.
+pub(crate) fn single_motor(case: &Case) -> SdpsResult<Option<Motor>> {
     let m = &case.motor;
     let curve = match m.kind {
         MotorKind::None => return Ok(None),

@@ -43,6 +43,7 @@ fn body_case(
     name: &str,
     keep: impl Fn(Option<&str>) -> bool,
     motor: &MotorConfig,
+    motors: &[MotorConfig],
     recovery: RecoveryConfig,
 ) -> Case {
     let mut out = case.clone();
@@ -55,7 +56,11 @@ fn body_case(
     out.vehicle.length_m = None;
     out.motor = motor.clone();
     // Absolute ignition times are set when the flight reaches the separation.
-    out.motor.ignition_after = IgnitionAfter::Launch;
+    if out.motor.ignition_after == IgnitionAfter::Separation {
+        out.motor.ignition_after = IgnitionAfter::Launch;
+    }
+    // A set's other motors keep their own rules (a set lights those waiting on a separation).
+    out.motors = motors.to_vec();
     out.recovery = recovery;
     out.aerodynamics = AeroConfig {
         scale: case.aerodynamics.scale,
@@ -152,6 +157,19 @@ pub fn validate_stages(case: &Case) -> SdpsResult<()> {
             }
         }
     }
+    if names.is_empty() {
+        if let Some(i) = case
+            .motors
+            .iter()
+            .position(|m| m.ignition_after == IgnitionAfter::Separation)
+        {
+            return Err(SdpsError::invalid(
+                format!("motors[{i}].ignition_after"),
+                "separation",
+                "\"launch\", \"burnout\" or \"altitude\": the case has no [[stages]] to separate",
+            ));
+        }
+    }
     if names.is_empty() && case.motor.ignition_after == IgnitionAfter::Separation {
         return Err(SdpsError::invalid(
             "motor.ignition_after",
@@ -173,7 +191,7 @@ pub fn validate_stages(case: &Case) -> SdpsResult<()> {
 }
 
 /// An error of a derived case with its key path as the staged case spells it.
-fn rename(e: SdpsError, from: &str, to: &str) -> SdpsError {
+pub(super) fn rename(e: SdpsError, from: &str, to: &str) -> SdpsError {
     match e {
         SdpsError::InvalidValue { field, value, expected } if field.starts_with(from) => SdpsError::InvalidValue {
             field: format!("{to}{}", &field[from.len()..]),
@@ -201,7 +219,14 @@ pub fn stage_cases(case: &Case) -> SdpsResult<StageCases> {
         .map(|k| {
             let keep = |s: Option<&str>| s.is_none_or(|s| names[k..].contains(&s));
             let name = format!("{} (stack, stage {})", case.name, names[k]);
-            let mut c = body_case(case, &name, keep, &case.stages[k].motor, RecoveryConfig::default());
+            let mut c = body_case(
+                case,
+                &name,
+                keep,
+                &case.stages[k].motor,
+                &case.stages[k].motors,
+                RecoveryConfig::default(),
+            );
             // Propellant held by components belongs to the motor of its own stage: the
             // other stages' is in their loaded motors (below).
             let own = |st: &Option<String>| st.as_deref() == Some(names[k]);
@@ -221,12 +246,26 @@ pub fn stage_cases(case: &Case) -> SdpsResult<StageCases> {
             c
         })
         .collect();
-    let upper = body_case(case, &case.name, |s| s.is_none(), &case.motor, case.recovery.clone());
+    let upper = body_case(
+        case,
+        &case.name,
+        |s| s.is_none(),
+        &case.motor,
+        &case.motors,
+        case.recovery.clone(),
+    );
     let mut dropped = Vec::new();
     let mut dropped_origin_m = Vec::new();
     for st in &case.stages {
         let keep = |s: Option<&str>| s == Some(st.name.as_str());
-        let (c, origin) = with_front_face(body_case(case, &st.name, keep, &st.motor, st.recovery.clone()))?;
+        let (c, origin) = with_front_face(body_case(
+            case,
+            &st.name,
+            keep,
+            &st.motor,
+            &st.motors,
+            st.recovery.clone(),
+        ))?;
         dropped.push(c);
         dropped_origin_m.push(origin);
     }
@@ -285,9 +324,11 @@ fn with_front_face(mut c: Case) -> SdpsResult<(Case, f64)> {
     for x in &mut c.vehicle.components {
         x.position_m -= origin;
     }
-    for key in [&mut c.motor.propellant_cg_station_m, &mut c.motor.nozzle_exit_station_m] {
-        if let Some(v) = key.as_mut() {
-            *v -= origin;
+    for m in std::iter::once(&mut c.motor).chain(c.motors.iter_mut()) {
+        for key in [&mut m.propellant_cg_station_m, &mut m.nozzle_exit_station_m] {
+            if let Some(v) = key.as_mut() {
+                *v -= origin;
+            }
         }
     }
     let mut face = c.vehicle.components[0].clone();
@@ -329,6 +370,7 @@ fn loaded_motor(body: &Case) -> SdpsResult<MassProperties> {
     let loaded = with.mass_at(0.0, &[], &sample);
     let mut empty_case = body.clone();
     empty_case.motor = MotorConfig::default();
+    empty_case.motors.clear();
     empty_case.vehicle.components.retain(|c| !is_propellant(c));
     let empty = super::mass(&empty_case)?.mass_at(0.0, &[], &PropulsionSample::default());
     let m = loaded.mass_kg - empty.mass_kg;

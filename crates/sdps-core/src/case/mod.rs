@@ -48,6 +48,11 @@ pub struct Case {
     pub aerodynamics: AeroConfig,
     #[serde(default)]
     pub motor: MotorConfig,
+    /// More motors of the upper stage, each a thrust curve (or constant
+    /// thrust) with its own place, copies and ignition: a cluster of
+    /// different motors, motors lit in the air ([`cluster`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub motors: Vec<MotorConfig>,
     #[serde(default)]
     pub recovery: RecoveryConfig,
     /// Lower stages, in the order they separate (the first burns from the
@@ -461,10 +466,33 @@ pub struct MotorConfig {
     /// separation of the stage below, with `ignition_after = "separation"`), s.
     #[serde(default)]
     pub ignition_time_s: f64,
-    /// What `ignition_time_s` counts from: the launch, or the separation of
-    /// the stage below (a staged case's upper motors).
+    /// What `ignition_time_s` counts from: the launch, the separation of
+    /// the stage below (a staged case's upper motors), the burnout of another
+    /// motor of the stage, or an altitude.
     #[serde(default)]
     pub ignition_after: stages::IgnitionAfter,
+    /// With `ignition_after = "burnout"`: the motor whose burnout lights this
+    /// one (the `name` of one of the stage's `motors`; default the stage's `motor`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ignition_after_motor: Option<String>,
+    /// With `ignition_after = "altitude"`: lit `ignition_time_s` after climbing
+    /// through this height above the pad, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ignition_altitude_m: Option<f64>,
+    /// A name for the motor in events, failures and results (an entry of
+    /// `motors`; default "motor2", "motor3", ... in order; the stage's `motor` is "motor").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Identical copies of this motor, evenly spaced on a ring of
+    /// `radial_offset_m` about the body axis (a cluster), default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u32>,
+    /// Distance of each copy's axis from the body axis, m (default 0: on the axis).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_offset_m: Option<f64>,
+    /// Angle of the first copy about the body axis, from body +y toward +z, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_deg: Option<f64>,
     /// Thrust misalignment [pitch, yaw], deg.
     #[serde(default)]
     pub misalignment_deg: [f64; 2],
@@ -498,6 +526,22 @@ impl MotorKind {
 }
 
 impl MotorConfig {
+    /// The identical copies of this motor (`count`, default 1).
+    pub fn copies(&self) -> u32 {
+        self.count.unwrap_or(1)
+    }
+
+    /// Whether this motor alone is one motor on the axis lit by time: the
+    /// single-motor model, not a set of motors.
+    pub fn is_single_on_axis(&self) -> bool {
+        self.copies() == 1
+            && self.radial_offset_m.unwrap_or(0.0) == 0.0
+            && matches!(
+                self.ignition_after,
+                stages::IgnitionAfter::Launch | stages::IgnitionAfter::Separation
+            )
+    }
+
     /// The keys of a thrust-curve or constant-thrust motor's propellant and
     /// thrust, with whether each is given (for the checks of which kind uses which).
     pub fn given_curve_keys(&self) -> [(&'static str, bool); 8] {

@@ -22,6 +22,11 @@ pub enum IgnitionAfter {
     Launch,
     /// The separation of the stage below (air start of an upper stage).
     Separation,
+    /// The burnout of another motor of the same stage
+    /// (`ignition_after_motor`, default the stage's `motor`).
+    Burnout,
+    /// Climbing through `ignition_altitude_m` above the pad (an air start).
+    Altitude,
 }
 
 /// What separates a stage from the stack above it.
@@ -66,6 +71,10 @@ pub struct StageConfig {
     /// The stage's motor (the first stage's lights at launch).
     #[serde(default)]
     pub motor: MotorConfig,
+    /// More motors of the stage (a cluster of different motors, air starts):
+    /// see the case's `[[motors]]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub motors: Vec<MotorConfig>,
     pub separation: SeparationConfig,
     /// The stage's own parachutes after separation.
     #[serde(default)]

@@ -213,8 +213,13 @@ impl<'a> SixDof<'a> {
 
         // Rotation about the CG.
         let r_exit = propulsion.nozzle_exit_body_m - mass.cg_body_m;
-        let thrust_moment = r_exit.cross(&propulsion.thrust_body_n);
-        let jet_damping = -propulsion.mass_flow_kg_s * r_exit.cross(&omega.cross(&r_exit));
+        let mut thrust_moment = r_exit.cross(&propulsion.thrust_body_n);
+        let mut jet_damping = -propulsion.mass_flow_kg_s * r_exit.cross(&omega.cross(&r_exit));
+        if let Some(c) = &propulsion.cluster {
+            // Motors off the flow-weighted centre (see `ClusterTerms`).
+            thrust_moment += c.thrust_moment_about_exit_n_m;
+            jet_damping -= c.jet_damping_spread_kg_m2_s * omega;
+        }
         let i_omega = mass.inertia_kg_m2 * omega;
         let torque = aero.moment_body_n_m + thrust_moment + jet_damping
             - omega.cross(&i_omega)

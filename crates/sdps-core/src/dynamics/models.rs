@@ -295,6 +295,44 @@ pub struct PropulsionSample {
     /// (see [`PropellantState`]). `None`: the mass model derives it from
     /// `propellant_mass_kg` (a thrust-curve motor).
     pub propellant: Option<PropellantState>,
+    /// A set of motors (a cluster, or motors lit at different times): what
+    /// one thrust vector at one point cannot carry. `None` for one motor.
+    pub cluster: Option<ClusterTerms>,
+}
+
+/// Most motors a stage's motor set may hold (the size of [`ClusterTerms`]'s arrays).
+pub const MAX_SET_MOTORS: usize = 12;
+
+/// The terms of a set of motors at different points: motor i at r_i (body
+/// axes, from the nose tip) with thrust F_i and mass flow ṁ_i. With
+/// `nozzle_exit_body_m` the flow-weighted centre r̄ = Σṁ_i r_i / Σṁ_i (the
+/// motors' mean position while none flows) and d_i = r_i − r̄, the moment of
+/// the thrusts about the CG c is exactly (r̄ − c) × ΣF_i +
+/// `thrust_moment_about_exit_n_m`, and the jet damping moment
+/// −Σṁ_i (r_i − c) × (ω × (r_i − c)) is exactly −ṁ (r̄ − c) × (ω × (r̄ − c))
+/// − `jet_damping_spread_kg_m2_s` ω, because Σṁ_i d_i = 0 (the parallel-axis
+/// split of the flow's second moment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClusterTerms {
+    /// Σ d_i × F_i, N m.
+    pub thrust_moment_about_exit_n_m: Vector3<f64>,
+    /// Σ ṁ_i (|d_i|² E − d_i d_iᵀ), kg m²/s.
+    pub jet_damping_spread_kg_m2_s: Matrix3<f64>,
+    /// Propellant left in each motor, kg (in the set's order; the rest 0).
+    pub propellant_kg: [f64; MAX_SET_MOTORS],
+    /// Mass flow of each motor, kg/s.
+    pub mass_flow_kg_s: [f64; MAX_SET_MOTORS],
+}
+
+impl Default for ClusterTerms {
+    fn default() -> Self {
+        ClusterTerms {
+            thrust_moment_about_exit_n_m: Vector3::zeros(),
+            jet_damping_spread_kg_m2_s: Matrix3::zeros(),
+            propellant_kg: [0.0; MAX_SET_MOTORS],
+            mass_flow_kg_s: [0.0; MAX_SET_MOTORS],
+        }
+    }
 }
 
 /// The state of the propellant parts as the motor sees it: the interface

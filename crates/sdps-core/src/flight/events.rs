@@ -28,6 +28,8 @@ pub enum FlightEvent {
     LiquidRunout,
     /// The stack climbs through a stage's separation altitude.
     SeparationAltitude,
+    /// The vehicle climbs through the ignition altitude of a motor of its set.
+    IgnitionAltitude,
 }
 
 impl FlightEvent {
@@ -43,6 +45,7 @@ impl FlightEvent {
             FlightEvent::Burnout => "burnout",
             FlightEvent::LiquidRunout => "liquid_runout",
             FlightEvent::SeparationAltitude => "separation_altitude",
+            FlightEvent::IgnitionAltitude => "ignition_altitude",
         }
     }
 }

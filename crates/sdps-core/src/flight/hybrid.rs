@@ -188,6 +188,7 @@ impl Propulsion for HybridPropulsion {
                     nozzle_exit_body_m: self.nozzle_exit_body_m,
                     propellant_mass_kg: mass_kg,
                     propellant: Some(p),
+                    cluster: None,
                     ..Default::default()
                 },
                 Err(e) => self.fail(e, d),
@@ -214,6 +215,7 @@ impl Propulsion for HybridPropulsion {
             },
             burning: o.burning,
             propellant: Some(propellant),
+            cluster: None,
         }
     }
 

@@ -10,6 +10,7 @@ pub mod events;
 pub mod history;
 pub mod hybrid;
 pub mod motor;
+pub mod motor_set;
 pub mod recovery;
 mod runner;
 pub mod staging;

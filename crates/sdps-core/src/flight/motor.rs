@@ -3,6 +3,7 @@
 //! hybrid model ([`super::hybrid`]).
 
 use super::hybrid::HybridPropulsion;
+use super::motor_set::MotorSet;
 use crate::dynamics::models::{Propulsion, PropulsionSample};
 use crate::env::atmosphere::P0_STANDARD_PA;
 use crate::propulsion::curve::ThrustCurve;
@@ -92,6 +93,7 @@ impl Propulsion for CurveMotor {
             },
             burning: f > 0.0,
             propellant: None,
+            cluster: None,
         }
     }
 }
@@ -104,6 +106,8 @@ pub enum Motor {
     Curve(CurveMotor),
     /// The coupled hybrid model.
     Hybrid(Box<HybridPropulsion>),
+    /// Several thrust-curve motors: a cluster, or motors lit at different times.
+    Set(MotorSet),
 }
 
 impl Motor {
@@ -112,33 +116,60 @@ impl Motor {
         match self {
             Motor::Curve(m) => m.ignition_time_s,
             Motor::Hybrid(h) => h.ignition_time_s,
+            Motor::Set(s) => s.first_ignition_s(),
         }
     }
 
-    /// Lights the motor at `t_s` instead (an upper stage lit after a separation).
-    pub fn set_ignition_time_s(&mut self, t_s: f64) {
-        match self {
-            Motor::Curve(m) => {
-                m.ignition_time_s = t_s;
+    /// At the separation of the stage below, at `t_s`: a single motor lit
+    /// `delay_s` after it (when it waits on it) is lit then; a set lights
+    /// the motors whose own rule waits on it.
+    pub fn after_separation(&mut self, t_s: f64, delay_s: Option<f64>) {
+        match (self, delay_s) {
+            (Motor::Curve(m), Some(delay)) => {
+                m.ignition_time_s = t_s + delay;
                 m.phase = BurnPhase::BeforeIgnition;
             }
-            Motor::Hybrid(h) => h.ignition_time_s = t_s,
+            (Motor::Hybrid(h), Some(delay)) => h.ignition_time_s = t_s + delay,
+            (Motor::Set(s), delay) => s.after_separation(t_s, delay),
+            _ => {}
         }
     }
 
-    /// Burnout time when it is known in advance (a curve), s.
+    /// Burnout time when it is known in advance (a curve; a set once every
+    /// motor's ignition is known), s.
     pub fn scheduled_burnout_time_s(&self) -> Option<f64> {
         match self {
             Motor::Curve(m) => Some(m.burnout_time_s()),
             Motor::Hybrid(_) => None,
+            Motor::Set(s) => s.last_burnout_s(),
         }
     }
 
-    /// Times of the thrust's kinks, s after ignition (a curve's points).
-    pub fn breakpoints_s(&self) -> &[f64] {
+    /// Every known time at which the thrust changes (ignition, a curve's
+    /// points, burnout), s of simulation time.
+    pub fn for_each_scheduled_time(&self, mut consider: impl FnMut(f64)) {
         match self {
-            Motor::Curve(m) => m.curve.times_s(),
-            Motor::Hybrid(_) => &[],
+            Motor::Curve(m) => {
+                consider(m.ignition_time_s);
+                for bp in m.curve.times_s() {
+                    consider(m.ignition_time_s + bp);
+                }
+                consider(m.burnout_time_s());
+            }
+            Motor::Hybrid(h) => consider(h.ignition_time_s),
+            Motor::Set(s) => s.for_each_scheduled_time(consider),
+        }
+    }
+
+    /// Whether the motor is burning at `t_s` (for a hybrid, whose burnout is
+    /// found on the way, `burnout_s` is the one found so far).
+    pub fn powered_at(&self, t_s: f64, burnout_s: Option<f64>) -> bool {
+        match self {
+            Motor::Set(s) => s.burning_at(t_s),
+            _ => {
+                let end = self.scheduled_burnout_time_s().or(burnout_s);
+                t_s >= self.ignition_time_s() && end.is_none_or(|tb| t_s < tb)
+            }
         }
     }
 
@@ -156,6 +187,7 @@ impl Motor {
                 let mut d = [0.0; super::hybrid::HYBRID_FLIGHT_STATES];
                 h.evaluate(h.ignition_time_s - 1.0, &y, P0_STANDARD_PA, &mut d)
             }
+            Motor::Set(s) => s.loaded_sample(),
         }
     }
 
@@ -169,6 +201,7 @@ impl Motor {
         match self {
             Motor::Curve(m) => m,
             Motor::Hybrid(h) => h.as_ref(),
+            Motor::Set(s) => s,
         }
     }
 
@@ -176,7 +209,7 @@ impl Motor {
     pub fn hybrid(&self) -> Option<&HybridPropulsion> {
         match self {
             Motor::Hybrid(h) => Some(h.as_ref()),
-            Motor::Curve(_) => None,
+            Motor::Curve(_) | Motor::Set(_) => None,
         }
     }
 }

@@ -318,10 +318,10 @@ impl<'a> Runner<'a> {
             Mode::Rail | Mode::TipOff => Phase::Rail,
             Mode::Descent => Phase::UnderCanopy,
             Mode::Free => {
-                let burning = self.motor.as_ref().is_some_and(|m| {
-                    let end = m.scheduled_burnout_time_s().or(self.summary.burnout_time_s);
-                    t >= m.ignition_time_s() && end.is_none_or(|tb| t < tb)
-                });
+                let burning = self
+                    .motor
+                    .as_ref()
+                    .is_some_and(|m| m.powered_at(t, self.summary.burnout_time_s));
                 if burning {
                     Phase::Powered
                 } else {
@@ -394,13 +394,7 @@ impl<'a> Runner<'a> {
             consider(at);
         }
         if let Some(m) = &self.motor {
-            consider(m.ignition_time_s());
-            for bp in m.breakpoints_s() {
-                consider(m.ignition_time_s() + bp);
-            }
-            if let Some(tb) = m.scheduled_burnout_time_s() {
-                consider(tb);
-            }
+            m.for_each_scheduled_time(&mut consider);
         }
         for (i, p) in self.setup.parachutes.iter().enumerate() {
             if self.deployed[i] || !p.works {
@@ -712,6 +706,20 @@ impl<'a> Runner<'a> {
                                 &mut scratch,
                             );
                             consider(e.map(|e| e.t), FlightEvent::SeparationAltitude);
+                        }
+                    }
+                    if let Some(Motor::Set(set)) = &self.motor {
+                        // Motors lit climbing through a height (air starts).
+                        for (_, h) in set.pending_altitudes() {
+                            if falls(h - agl0, h - agl1) {
+                                let e = integ.locate_event(
+                                    |tt, yy| self.agl(tt, yy) - h,
+                                    Direction::Rising,
+                                    EVENT_TOL_S,
+                                    &mut scratch,
+                                );
+                                consider(e.map(|e| e.t), FlightEvent::IgnitionAltitude);
+                            }
                         }
                     }
                     if setup.stop_at_ground && falls(agl0, agl1) {

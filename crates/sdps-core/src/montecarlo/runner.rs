@@ -503,6 +503,18 @@ fn apply_motor_failures(setup: &mut FlightSetup, no_ignition: bool, burn_fractio
             }
         }
         Some(Motor::Hybrid(h)) => h.apply_failures(no_ignition, burn_fraction),
+        // A set: the failures of `motor.*` strike every copy of the stage's `motor`.
+        Some(Motor::Set(set)) => {
+            for m in set.motors.iter_mut().filter(|m| m.group == "motor") {
+                if no_ignition {
+                    m.motor.thrust_scale = 0.0;
+                }
+                if let Some(f) = burn_fraction {
+                    m.motor.cutoff_s = f * m.motor.curve.end_time_s();
+                }
+            }
+            set.reschedule();
+        }
         None => {}
     }
 }

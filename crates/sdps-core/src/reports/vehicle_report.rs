@@ -387,6 +387,17 @@ fn propellant_items(mass: &VehicleMass, ignition: &PropulsionSample, propellant_
                 report.components.push(item("propellant", "point_mass", &p, 0.0));
             }
             PropellantPart::Point { .. } => {}
+            PropellantPart::MotorPoint {
+                motor_index,
+                position_body_m,
+            } => {
+                let kg = ignition.cluster.map_or(0.0, |c| c.propellant_kg[*motor_index]);
+                if kg > 0.0 {
+                    let p = MassProperties::point(kg, *position_body_m);
+                    let name = format!("propellant of motor {}", motor_index + 1);
+                    report.components.push(item(&name, "point_mass", &p, 0.0));
+                }
+            }
             PropellantPart::Tank { .. } => {
                 let (a, b) = (mass.tank_state(&at_ignition), mass.tank_state(&empty));
                 let (a, b) = (a.unwrap_or_default().props, b.unwrap_or_default().props);

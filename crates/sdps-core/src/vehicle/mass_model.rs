@@ -48,7 +48,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{FuelGrain, MassProperties, MassState, OxidizerTank, TankContents};
-use crate::dynamics::models::{MassModel, MassSample, PropellantState, PropulsionSample};
+use crate::dynamics::models::{ClusterTerms, MassModel, MassSample, PropellantState, PropulsionSample};
 
 /// A part of the vehicle whose mass the motor consumes.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +61,14 @@ pub enum PropellantPart {
     Grain {
         grain: FuelGrain,
         initial_port_radius_m: f64,
+    },
+    /// The propellant of motor `motor_index` of a set of motors (a cluster),
+    /// a point mass at its position (body axes from the nose tip, off the
+    /// axis for a motor of a ring), drained as that motor reports in
+    /// [`PropulsionSample::cluster`].
+    MotorPoint {
+        motor_index: usize,
+        position_body_m: Vector3<f64>,
     },
     /// The oxidizer tank, with the densities its contents have at ignition
     /// (used when the motor reports no state of its own).
@@ -215,7 +223,33 @@ impl VehicleMass {
                     liquid_density_kg_m3,
                     ..
                 } => s = s + tank_state(tank, *liquid_density_kg_m3, p),
-                PropellantPart::Point { .. } => {}
+                PropellantPart::Point { .. } | PropellantPart::MotorPoint { .. } => {}
+            }
+        }
+        s
+    }
+
+    /// The whole vehicle with the propellant of a set of motors: the empty
+    /// vehicle plus each motor's propellant as a point mass draining at its
+    /// own rate (the exact composition of [`MassState`]; a point has no
+    /// inertia of its own, as the single-motor [`PropellantPart::Point`]).
+    pub fn motor_set_state(&self, cluster: &ClusterTerms) -> MassState {
+        let mut s = MassState::constant(self.dry);
+        for part in &self.parts {
+            if let PropellantPart::MotorPoint {
+                motor_index,
+                position_body_m,
+            } = part
+            {
+                let m = cluster.propellant_kg.get(*motor_index).copied().unwrap_or(0.0);
+                if m > 0.0 {
+                    s = s + MassState {
+                        props: MassProperties::point(m, *position_body_m),
+                        mass_rate_kg_s: -cluster.mass_flow_kg_s[*motor_index],
+                        cg_rate_m_s: Vector3::zeros(),
+                        inertia_rate_kg_m2_s: Matrix3::zeros(),
+                    };
+                }
             }
         }
         s
@@ -290,6 +324,15 @@ impl MassModel for VehicleMass {
             [] => self.dry_sample(),
             [PropellantPart::Point { station_m }] => {
                 self.point_sample(*station_m, propulsion.propellant_mass_kg, propulsion.mass_flow_kg_s)
+            }
+            [PropellantPart::MotorPoint { .. }, ..] => {
+                let s = self.motor_set_state(&propulsion.cluster.unwrap_or_default());
+                MassSample {
+                    mass_kg: s.props.mass_kg,
+                    cg_body_m: s.props.cg_m,
+                    inertia_kg_m2: s.props.inertia_cg_kg_m2,
+                    inertia_rate_kg_m2_s: s.inertia_rate_kg_m2_s,
+                }
             }
             _ => {
                 let p = match propulsion.propellant {

@@ -6,6 +6,7 @@
 use super::{Mode, Runner};
 use crate::flight::events::FlightEvent;
 use crate::flight::motor::{BurnPhase, Motor};
+use crate::flight::motor_set::MotorChange;
 use crate::flight::recovery::DeployTrigger;
 use crate::flight::staging::SeparationRule;
 use crate::flight::summary::{Deployment, EndReason};
@@ -46,6 +47,7 @@ impl Runner<'_> {
                 self.summary.apogee_latitude_deg = Some(e.local.geo().latitude_deg);
                 self.summary.apogee_longitude_deg = Some(e.local.geo().longitude_deg);
                 self.event(FlightEvent::Apogee.name(), t, y);
+                self.abandon_unlit_motors(t, y);
                 for (i, p) in self.setup.parachutes.iter().enumerate() {
                     if p.trigger == DeployTrigger::Apogee && p.works {
                         self.scheduled_deploy[i] = Some(t + p.delay_s);
@@ -82,6 +84,14 @@ impl Runner<'_> {
                 self.separation_due_s = Some(t + delay);
                 self.pending_split |= delay <= 0.0;
             }
+            FlightEvent::IgnitionAltitude => {
+                let agl = self.agl(t, y);
+                if let Some(Motor::Set(set)) = &mut self.motor {
+                    set.altitude_reached(t, agl);
+                }
+                // A motor lit with no delay lights now.
+                self.advance_motor_set(t, y);
+            }
             FlightEvent::LiquidRunout => {
                 self.runout_done = true;
                 self.summary.liquid_runout_time_s = Some(t);
@@ -112,6 +122,7 @@ impl Runner<'_> {
                 m.phase = BurnPhase::Burning;
             }
         }
+        self.advance_motor_set(t, y);
         if let Some(m) = &self.motor {
             let due = m.scheduled_burnout_time_s().is_some_and(|tb| t >= tb - 1e-12);
             if !self.burnout_done && due {
@@ -128,6 +139,47 @@ impl Runner<'_> {
             changed = true;
         }
         changed
+    }
+
+    /// A set of motors at a time it was stepped to: each motor's ignition
+    /// and burnout as events (`ignition_<motor>`, `burnout_<motor>`); the
+    /// stage's burnout is the last motor's (`record_burnout`).
+    pub(super) fn advance_motor_set(&mut self, t: f64, y: &[f64]) {
+        let Some(Motor::Set(set)) = &mut self.motor else {
+            return;
+        };
+        for change in set.advance(t) {
+            let name = match change {
+                MotorChange::Ignited(label) => format!("ignition_{label}"),
+                MotorChange::BurntOut(label) => format!("burnout_{label}"),
+            };
+            self.event(&name, t, y);
+        }
+    }
+
+    /// At the apogee, the motors still waiting for a height they were to
+    /// climb through will not light: a warning names them, and the stage has
+    /// burnt out if the others have.
+    pub(super) fn abandon_unlit_motors(&mut self, t: f64, y: &[f64]) {
+        let Some(Motor::Set(set)) = &mut self.motor else {
+            return;
+        };
+        if set.pending_altitudes().next().is_none() {
+            return;
+        }
+        let labels = set.abandon_unlit();
+        self.stage_warnings.push(crate::flight::FlightWarning {
+            code: "motor_not_lit".into(),
+            message: format!(
+                "{} never reached the ignition altitude before the apogee and did not light",
+                labels.join(", ")
+            ),
+            time_s: Some(t),
+        });
+        let done = self.motor.as_ref().and_then(Motor::scheduled_burnout_time_s);
+        if !self.burnout_done && done.is_some_and(|tb| tb <= t) {
+            self.record_burnout(t, y);
+        }
     }
 
     pub(super) fn record_burnout(&mut self, t: f64, y: &[f64]) {

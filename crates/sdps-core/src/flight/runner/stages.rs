@@ -68,8 +68,8 @@ impl<'a> Runner<'a> {
         let (next, dropped, sep) = (&staged.phases[k + 1], &staged.dropped[k], &staged.separations[k]);
         let e = self.evaluate(t, y, None);
         let mut next_motor = next.motor.clone();
-        if let (Some(m), Some(delay)) = (next_motor.as_mut(), staged.ignite_after_separation[k]) {
-            m.set_ignition_time_s(t + delay);
+        if let Some(m) = next_motor.as_mut() {
+            m.after_separation(t, staged.ignite_after_separation[k]);
         }
         let propulsion = next_motor
             .as_ref()
