@@ -118,12 +118,12 @@ def test_every_design_imports_and_every_simulation_flies(all_rows):
     assert len({r.design for r in rows}) == 17
     failed = [(r.design, r.simulation, r.error) for r in rows if r.error]
     assert not failed, failed
-    # The issue asks for 80 % of the comparable flights within 2 % of OpenRocket's apogee; all 24 are
+    # The issue asks for 80 % of the comparable flights within 2 % of OpenRocket's apogee; all 34 are
     # (the largest is 0.9 %, within the ~1 % that OpenRocket's unseeded 10 % turbulence leaves), so the
     # test holds all of them: a regression in any one design fails it.
     comparable = [r for r in rows if r.comparable]
     within = [r for r in comparable if abs(script.deviation(r, "maxaltitude")) <= 0.02]
-    assert len(comparable) >= 24 and len(within) == len(comparable), (len(within), len(comparable))
+    assert len(comparable) >= 34 and len(within) == len(comparable), (len(within), len(comparable))
 
 
 def test_every_comparable_flight_within_five_percent(all_rows):
@@ -133,7 +133,7 @@ def test_every_comparable_flight_within_five_percent(all_rows):
     # table of docs/validation/openrocket-flights.md gives each number).
     script, rows = all_rows
     rows = [r for r in rows if r.comparable]
-    assert len(rows) >= 24  # the single-stage designs' simulations
+    assert len(rows) >= 34  # the single-stage designs' simulations, clusters and air starts included
     for r in rows:
         for key in ("maxaltitude", "maxvelocity"):
             d = script.deviation(r, key)
@@ -160,3 +160,44 @@ def test_canted_fins_roll_as_openrocket_stored():
     assert np.all(ratio > 0), "the roll turns the way OpenRocket's does"
     assert 0.85 < np.median(ratio) < 1.15, f"sdps / OpenRocket roll rate: median {np.median(ratio):.3f}"
     assert np.all(np.abs(ratio - 1) < 0.2), f"worst {ratio.min():.3f} .. {ratio.max():.3f}"
+
+
+@pytest.mark.parametrize("design", ["clustered-motors", "airstart-timing"])
+def test_clusters_and_air_starts_within_two_percent(design):
+    # clustered-motors: four Estes motors in a 4-ring (motor.count = 4 off the axis);
+    # airstart-timing: a K550W on the axis lit at launch and three I211W in a 3-ring lit 0, 2, 1, 4
+    # and 6 s later in its five simulations ([[motors]] with their own ignition). Measured: apogee
+    # +0.26, -0.26, -0.42, -0.68, -0.64 % and -0.19, -0.15, -0.07, -0.07, -0.04 %; maximum speed
+    # within 0.4 %. The launch masses and CGs match OpenRocket's stored ones within their rounding
+    # (tests/test_openrocket_import.py) once the children of a clustered tube are copied into each
+    # tube (without that the engine blocks were 1.4 g short and clustered-motors flew 1.2 % high). The bar is the issue's 3 %, held at 2 % (the single-stage designs' bar: OpenRocket's
+    # unseeded 10 % turbulence leaves about 1 % in apogee).
+    script = flights_script()
+    path = SHARED / "ork" / f"{design}.ork"
+    for i in range(1, len(script.stored(path)) + 1):
+        row = script.fly(design, i)
+        assert row.comparable and not row.error, (i, row.error, row.notes)
+        for key in ("maxaltitude", "maxvelocity"):
+            d = script.deviation(row, key)
+            assert abs(d) < 0.02, f"{design} #{i} {key}: {d:+.1%}"
+
+
+def test_air_started_ring_lights_when_openrocket_lit_it():
+    # The ignition of airstart-timing's 3-ring of I211W in each simulation: the ignition events
+    # OpenRocket stored for that mount (0, 2, 1, 4, 6 s after launch), to the event time step.
+    from sdps.openrocket import import_ork
+    from sdps.openrocket.document import read_document
+
+    path = SHARED / "ork" / "airstart-timing.ork"
+    sims = list(read_document(path).iter("simulation"))
+    for i, sim in enumerate(sims, start=1):
+        imported = import_ork(path, simulation=i)
+        (ring,) = imported.case["motors"]
+        assert ring["count"] == 3 and ring["radial_offset_m"] > 0
+        stored = sorted(float(e.get("time")) for e in sim.iter("event") if e.get("type") == "ignition")
+        flight = sdps.simulate(imported.case, record=False)
+        lit = sorted(e["time_s"] for e in flight.events if e["name"].startswith("ignition_"))
+        # Motors burning from the start have no ignition event of their own; the ring's three copies
+        # light together at OpenRocket's time.
+        expected = [max(stored)] * 3 if max(stored) > 0 else []
+        assert lit == pytest.approx(expected, abs=1e-9), (stored, lit)

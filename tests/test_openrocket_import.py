@@ -339,9 +339,9 @@ def test_cli_import_and_run(design, tmp_path):
 
 #: The single-stage designs whose launch mass sdps can express (the others have several stages, pods
 #: or a cluster, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
-MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "base-drag-hack-short-wide",
-                   "chute-release", "dual-parachute-deployment", "simulation-extensions",
-                   "simulation-scripting", "tube-fin-rocket"]
+MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "airstart-timing",
+                   "base-drag-hack-short-wide", "chute-release", "clustered-motors", "dual-parachute-deployment",
+                   "simulation-extensions", "simulation-scripting", "tube-fin-rocket"]
 #: Notes that mean the imported vehicle is not the whole one OpenRocket weighed.
 NOT_THE_WHOLE_VEHICLE = ("stages:", "pods are not flown", "cluster configuration", "not flown by sdps yet",
                          "motors in the configuration", "no motor in the selected configuration")

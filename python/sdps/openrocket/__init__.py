@@ -123,6 +123,9 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
     if "motor" in case:
         for key in ("_ejection_s", "_ignition_event", "_burn_end_s", "_delay_s"):
             case["motor"].pop(key, None)
+        more = case["motor"].pop("_more", None)
+        if more:
+            case["motors"] = more
     if recovery:
         case["recovery"] = {"parachutes": recovery}
     case["simulation"] = conditions.simulation_section(sim)

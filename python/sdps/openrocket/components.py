@@ -19,6 +19,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
+from sdps.openrocket.clusters import cluster_points
 from sdps.openrocket.tree import AUTO, STACKED, Placed, is_auto, radius
 from sdps.openrocket.xmlvalues import Auto, Filled, flag, material_density, number, required, text
 from sdps.openrocket.xmlvalues import count as xml_count
@@ -164,6 +165,20 @@ def _radial_offsets(el, where: str) -> dict:
     return {"offset_y_m": r * math.cos(phi), "offset_z_m": r * math.sin(phi)}
 
 
+def _enclosing_cluster_points(node: Placed) -> list[tuple[float, float]] | None:
+    """The tube centres (body y, z) of the nearest clustered inner tube around ``node``, if any."""
+    parent = node.parent
+    while parent is not None:
+        el = parent.element
+        if parent.tag == "innertube" and (text(el, "clusterconfiguration", "single") or "single") != "single":
+            r = _outer_radius(parent) or 0.0
+            return cluster_points(text(el, "clusterconfiguration", "single"), r,
+                                  float(number(el, "clusterscale", 1.0, parent.path) or 1.0),
+                                  float(number(el, "clusterrotation", 0.0, parent.path) or 0.0), parent.path)
+        parent = parent.parent
+    return None
+
+
 class Converter:
     """Turns the placed components of one stage into sdps components."""
 
@@ -172,6 +187,19 @@ class Converter:
         self.names = _Names()
 
     def add(self, node: Placed, component: dict, note: str = "") -> None:
+        points = _enclosing_cluster_points(node)
+        if points:
+            # Inside a clustered tube: a copy in each of the cluster's tubes (OpenRocket instances
+            # the children with their parent: clustered-motors' engine block is four blocks).
+            name = component.pop("name", node.name)
+            y0, z0 = component.pop("offset_y_m", 0.0), component.pop("offset_z_m", 0.0)
+            for i, (y, z) in enumerate(points):
+                self._add_one(node, {**component, "name": f"{name} {i + 1}", "offset_y_m": y0 + y,
+                                     "offset_z_m": z0 + z}, note)
+            return
+        self._add_one(node, component, note)
+
+    def _add_one(self, node: Placed, component: dict, note: str = "") -> None:
         component = {"name": self.names(component.pop("name", node.name)), **component}
         if node.tag in ("nosecone", "bodytube", "transition") and not note:
             self.out.outer_body.append(component["name"])
@@ -349,11 +377,18 @@ class Converter:
             else:
                 comp["shape"] = "bulkhead"
             comp.update(_fill(el, where, override))
-        cluster = text(el, "clusterconfiguration", "single")
-        if cluster not in (None, "single"):
-            self.out.notes.append(f"{where}: cluster configuration {cluster!r} (several motor tubes) is flown as one "
-                                  "central tube and motor (sdps has no clusters yet)")
-        self.add(node, comp)
+        cluster = text(el, "clusterconfiguration", "single") or "single"
+        if cluster == "single":
+            self.add(node, comp)
+        else:
+            # A cluster: a tube at each of the pattern's points (the motors' copies sit there too).
+            points = cluster_points(cluster, r, float(number(el, "clusterscale", 1.0, where) or 1.0),
+                                    float(number(el, "clusterrotation", 0.0, where) or 0.0), where)
+            base_y, base_z = comp.pop("offset_y_m", 0.0), comp.pop("offset_z_m", 0.0)
+            share = _per_instance(comp, len(points))
+            for i, (y, z) in enumerate(points):
+                self._add_one(node, {**share, "name": f"{comp['name']} {i + 1}", "offset_y_m": base_y + y,
+                                     "offset_z_m": base_z + z})
         if el.find("motormount") is not None:
             self.out.motor_mounts.append(node)
 

@@ -12,12 +12,14 @@ an inner or body tube): its aft end at the mount's aft end plus the overhang.
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
 from sdps.errors import InputError
 from sdps.openrocket.motors import curve_info, find_motor
+from sdps.openrocket.clusters import cluster_rings
 from sdps.openrocket.tree import Placed
 from sdps.openrocket.xmlvalues import number, text
 
@@ -143,7 +145,11 @@ def _delay(motor: ET.Element | None) -> float:
 def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None, motor_file: str | Path | None,
                   notes: list[str], staged: bool = False) -> dict | None:
     """The ``[motor]`` section. The core adds the motor's hardware (the curve's loaded mass less its
-    propellant) at the motor, as OpenRocket does; a team's curve without masses is an error there."""
+    propellant) at the motor, as OpenRocket does; a team's curve without masses is an error there.
+
+    Every motor mount with a motor in the configuration is flown: the first as ``[motor]``, the others
+    (and the further rings of a clustered mount) in ``_more``, the entries of the case's ``[[motors]]``,
+    each lit at the launch plus its mount's ignition delay."""
     config = sim.config_id if sim is not None else next(
         (m.get("configid") for m in root.find("rocket").findall("motorconfiguration") if m.get("default") == "true"),
         None)
@@ -152,13 +158,36 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
         m = _motor_element(node.element.find("motormount"), config)
         if m is not None:
             found.append((node, m))
-    if len(found) > 1:
-        notes.append(f"{len(found)} motors in the configuration: only the one in {found[0][0].path!r} is flown "
-                     "(sdps flies one motor until clusters land)")
     if not found and motor_file is None:
         notes.append("no motor in the selected configuration: a flight without thrust")
         return None
-    mount, m = found[0] if found else (mounts[0] if mounts else None, None)
+    if motor_file is not None and len(found) > 1:
+        notes.append(f"{len(found)} motors in the configuration: --motor replaces the one in {found[0][0].path!r} "
+                     "and the others are left out")
+        found = found[:1]
+    if not found:
+        found = [(mounts[0], None)] if mounts else [(None, None)]
+    entries = []
+    for mount, m in found:
+        entries.extend(_mount_entries(mount, m, motor_file, notes, staged))
+    section, more = entries[0], entries[1:]
+    if more:
+        taken = {"motor"}
+        for e in more:
+            base = re.sub(r"[^A-Za-z0-9_]+", "_", e.pop("_mount_name")).strip("_").lower() or "motor"
+            name, k = base, 2
+            while name in taken:
+                name, k = f"{base}_{k}", k + 1
+            taken.add(name)
+            e["name"] = name
+        section["_more"] = [{"name": e["name"], **{k: v for k, v in e.items() if k in _MOTOR_KEYS}} for e in more]
+    section.pop("_mount_name", None)
+    return section
+
+
+def _mount_entries(mount: Placed | None, m: ET.Element | None, motor_file: str | Path | None, notes: list[str],
+                   staged: bool) -> list[dict]:
+    """The motors of one mount: one entry per ring of its cluster pattern (one for an unclustered mount)."""
     mm = mount.element.find("motormount") if mount is not None else None
     overhang = float(number(mm, "overhang", 0.0) or 0.0) if mm is not None else 0.0
     if motor_file is not None:
@@ -166,12 +195,11 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
         file_path, length = Path(motor_file).resolve(), info["length_m"]
         cg_x = length / 2
         label = f"{info['manufacturer']} {info['name']} (from {motor_file})"
-        delay = _delay(m)
     else:
         entry = find_motor(m.findtext("manufacturer") or "", m.findtext("designation") or "", m.findtext("digest"))
         file_path, length, cg_x = entry.path, entry.length_m, entry.cg_x_m
         label = f"{entry.manufacturer} {entry.designation}"
-        delay = _delay(m)
+    delay = _delay(m)
     aft = (mount.aft_m if mount is not None else 0.0) + overhang
     fore = aft - length
     ignition = 0.0
@@ -191,8 +219,33 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
                "propellant_cg_station_m": fore + cg_x, "ignition_time_s": ignition,
                "_label": label, "_ejection_s": (ignition + burn_end + delay) if math.isfinite(delay) else None,
                # For a staged design's timeline (sdps.openrocket.stages).
-               "_ignition_event": event[0], "_burn_end_s": burn_end, "_delay_s": delay}
-    return section
+               "_ignition_event": event[0], "_burn_end_s": burn_end, "_delay_s": delay,
+               "_mount_name": mount.name if mount is not None else "motor"}
+    el = mount.element if mount is not None else None
+    pattern = (text(el, "clusterconfiguration", "single") or "single") if el is not None else "single"
+    if pattern == "single":
+        return [section]
+    where = mount.path
+    r = float(number(el, "outerradius", 0.0, where) or 0.0)
+    rings = cluster_rings(pattern, r, float(number(el, "clusterscale", 1.0, where) or 1.0),
+                          float(number(el, "clusterrotation", 0.0, where) or 0.0), where)
+    if staged:
+        notes.append(f"{where}: cluster {pattern!r} in a staged design: its motors fly as one on the axis")
+        return [section]
+    out = []
+    for i, (count, radius_m, angle_deg) in enumerate(rings):
+        e = dict(section)
+        if radius_m > 0:
+            e.update(count=count, radial_offset_m=radius_m, angle_deg=angle_deg)
+        if i > 0:
+            e = {k: v for k, v in e.items() if k in _MOTOR_KEYS}
+            e["_mount_name"] = f"{mount.name} ring {i + 1}" if radius_m > 0 else f"{mount.name} centre"
+        out.append(e)
+    return out
+
+
+_MOTOR_KEYS = ("kind", "file", "nozzle_exit_station_m", "propellant_cg_station_m", "ignition_time_s", "count",
+               "radial_offset_m", "angle_deg")
 
 
 def _deployment(p: dict, config: str | None) -> tuple[str, float, float, str]:
