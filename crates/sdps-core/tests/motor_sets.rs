@@ -250,3 +250,55 @@ fn set_keys_are_checked_with_their_key_paths() {
     ));
     assert!(e.contains("motors[0].propellant_cg_station_m: missing"), "{e}");
 }
+
+#[test]
+fn a_failed_motor_of_a_pair_pushes_the_vehicle_off_its_course() {
+    use sdps_core::montecarlo::Plan;
+    // A pair of 200 N motors 0.05 m either side of the axis, in a vacuum: with both, a vertical
+    // flight to the rocket equation's apogee; with motor_2 dead (`motors.motor_2.no_ignition`,
+    // probability 1) the live one's moment turns the vehicle, which must then fall short of the
+    // apogee the live motor would give on the axis carrying the dead one's propellant (an upper
+    // bound: thrust spent sideways), and land away from the pad.
+    let pair = "[motor]\nkind = \"constant_thrust\"\nthrust_n = 200.0\nburn_time_s = 2.0\npropellant_mass_kg = 0.2\n\
+                propellant_cg_station_m = 1.5\nnozzle_exit_station_m = 2.0\ncount = 2\nradial_offset_m = 0.05";
+    let failing = |p: f64| {
+        format!("{pair}\n[montecarlo]\nsamples = 1\nseed = 1\n[[montecarlo.fail]]\nwhat = \"motors.motor_2.no_ignition\"\nprobability = {p}")
+    };
+    let run = |p: f64| {
+        let text = case_text(RAIL, &failing(p), "max_time_s = 120.0\noutput_step_s = 0.1");
+        let case = Case::from_toml_str(&text, Path::new(".")).unwrap();
+        let plan = Plan::monte_carlo(&case, Some(1), None).unwrap();
+        plan.run(&[0], 1).unwrap().remove(0).summary.unwrap()
+    };
+    let (nominal, failed) = (run(0.0), run(1.0));
+    let m0 = DRY_KG + 0.4;
+    let (hb, vb) = burn_height_m(400.0, 0.2, m0, 2.0);
+    let both = hb + vb * vb / (2.0 * G);
+    assert!((nominal.apogee_agl_m.unwrap() - both).abs() < 1e-6 * both);
+    assert!(nominal.impact_distance_m.unwrap() < 1e-3);
+    let (hb, vb) = burn_height_m(200.0, 0.1, m0, 2.0);
+    let one_on_axis = hb + vb * vb / (2.0 * G);
+    let got = failed.apogee_agl_m.unwrap();
+    assert!(
+        got < one_on_axis && got > 0.0,
+        "apogee {got} m with one motor (on the axis: {one_on_axis} m)"
+    );
+    assert!(
+        failed.impact_distance_m.unwrap() > 1.0,
+        "{:?}",
+        failed.impact_distance_m
+    );
+
+    // A label that is not one of the set's is an error naming the motors.
+    let text = case_text(
+        RAIL,
+        &failing(0.5).replace("motor_2.no", "motor_3.no"),
+        "max_time_s = 10.0",
+    );
+    let case = Case::from_toml_str(&text, Path::new(".")).unwrap();
+    let e = Plan::monte_carlo(&case, Some(1), None).unwrap_err().to_string();
+    assert!(
+        e.contains("motors.motor_3.no_ignition") && e.contains("motor_1, motor_2"),
+        "{e}"
+    );
+}

@@ -234,3 +234,24 @@ fn bad_stages_are_one_line_naming_the_key() {
         .to_string();
     assert!(e.starts_with("stages:"), "{e}");
 }
+
+#[test]
+fn a_booster_that_does_not_ignite_leaves_the_stack_on_the_rail() {
+    use sdps_core::montecarlo::{Plan, Status};
+    // `stages.booster.motor.no_ignition` with probability 1: the stack has no thrust of its own
+    // (the sustainer waits for the separation), so every sample stays on the rail; with
+    // probability 0 the flight is the nominal one.
+    let fail = |p: f64| {
+        format!("[montecarlo]\nsamples = 1\n[[montecarlo.fail]]\nwhat = \"stages.booster.motor.no_ignition\"\nprobability = {p}")
+    };
+    let run = |p: f64| {
+        let plan = Plan::monte_carlo(&case(0.0, &fail(p)), Some(1), None).unwrap();
+        plan.run(&[0], 1).unwrap().remove(0)
+    };
+    assert_eq!(run(1.0).status, Status::StayedOnRail);
+    let nominal = build::simulate(&case(0.0, "")).unwrap();
+    let ok = run(0.0);
+    assert_eq!(ok.status, Status::Ok);
+    let apogee = ok.summary.unwrap().apogee_agl_m.unwrap();
+    assert!((apogee - nominal.summary.apogee_agl_m.unwrap()).abs() < 1e-9 * apogee);
+}

@@ -211,6 +211,8 @@ pub fn motor_set(case: &Case) -> SdpsResult<MotorSet> {
         first_index.push(n);
         n += g.config.copies() as usize;
     }
+    let labels = crate::case::motor_labels(&case.motor, &case.motors);
+    let mut labels = labels.into_iter().map(|(_, label)| label);
     let mut members = Vec::with_capacity(n);
     for g in &groups {
         let single = single_motor_case(case, g.config);
@@ -244,11 +246,7 @@ pub fn motor_set(case: &Case) -> SdpsResult<MotorSet> {
             let mut c = curve.clone();
             c.nozzle_exit_body_m += offset;
             members.push(SetMotor {
-                label: if offsets.len() == 1 {
-                    g.name.clone()
-                } else {
-                    format!("{}_{}", g.name, j + 1)
-                },
+                label: labels.next().unwrap_or_else(|| format!("{}_{}", g.name, j + 1)),
                 group: g.name.clone(),
                 motor: c,
                 rule,

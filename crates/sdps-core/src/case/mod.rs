@@ -525,6 +525,32 @@ impl MotorKind {
     }
 }
 
+/// The motors of a stage's set in order, as (group, label): the stage's
+/// `motor` is the group "motor", each entry of `motors` its `name` (default
+/// "motor2", "motor3", ...); the copies of a group of `count` > 1 are
+/// labelled "<group>_1" .. "<group>_<count>", a single copy by its group.
+pub fn motor_labels(motor: &MotorConfig, motors: &[MotorConfig]) -> Vec<(String, String)> {
+    let groups = std::iter::once(("motor".to_string(), motor)).chain(
+        motors
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (m.name.clone().unwrap_or_else(|| format!("motor{}", i + 2)), m)),
+    );
+    let mut out = Vec::new();
+    for (group, m) in groups {
+        let n = m.copies();
+        for j in 0..n {
+            let label = if n == 1 {
+                group.clone()
+            } else {
+                format!("{group}_{}", j + 1)
+            };
+            out.push((group.clone(), label));
+        }
+    }
+    out
+}
+
 impl MotorConfig {
     /// The identical copies of this motor (`count`, default 1).
     pub fn copies(&self) -> u32 {

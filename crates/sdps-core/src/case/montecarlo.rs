@@ -92,8 +92,11 @@ pub struct Perturbation {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FailureConfig {
-    /// `motor.no_ignition`, `motor.early_burnout`, or `recovery.parachutes.<name>`
-    /// (the parachute does not deploy).
+    /// `motor.no_ignition` (every copy of the stage's `motor`), `motor.early_burnout`,
+    /// `motors.<motor>.no_ignition` (one motor of a set, by its label: "motor_2" of a
+    /// ring of `motor.count` copies, or a `[[motors]]` name), `recovery.parachutes.<name>`
+    /// (the parachute does not deploy), `stages.<stage>.motor.no_ignition` or
+    /// `stages.<stage>.recovery.parachutes.<name>` (a lower stage's).
     pub what: String,
     /// Probability that the failure occurs in a flight, 0 to 1.
     pub probability: f64,
@@ -120,6 +123,15 @@ pub enum FailureKind {
     StageParachute {
         stage: usize,
         index: usize,
+    },
+    /// One motor of the upper stage's set does not ignite (`motors.<label>.no_ignition`):
+    /// a cluster's thrust then pushes off the axis.
+    SetMotorNoIgnition {
+        label: String,
+    },
+    /// A lower stage's motors do not ignite (`stages.<stage>.motor.no_ignition`).
+    StageNoIgnition {
+        stage: usize,
     },
 }
 
@@ -280,6 +292,7 @@ impl FailureConfig {
         field: &str,
         parachutes: &[String],
         stages: &[(String, Vec<String>)],
+        motor_labels: &[String],
     ) -> SdpsResult<FailureKind> {
         if !(self.probability.is_finite() && (0.0..=1.0).contains(&self.probability)) {
             return Err(SdpsError::invalid(
@@ -318,6 +331,50 @@ impl FailureConfig {
             }
             other => {
                 // stages.<stage>.recovery.parachutes.<name>: a lower stage's parachute.
+                if let Some(label) = other
+                    .strip_prefix("motors.")
+                    .and_then(|r| r.strip_suffix(".no_ignition"))
+                {
+                    fractions_unused()?;
+                    if motor_labels.len() > 1 && motor_labels.iter().any(|l| l == label) {
+                        return Ok(FailureKind::SetMotorNoIgnition {
+                            label: label.to_string(),
+                        });
+                    }
+                    return Err(SdpsError::invalid(
+                        format!("{field}.what"),
+                        format!("\"{other}\""),
+                        if motor_labels.len() > 1 {
+                            format!(
+                                "motors.<motor>.no_ignition with one of the motors {}",
+                                motor_labels.join(", ")
+                            )
+                        } else {
+                            "motor.no_ignition: the case has one motor".to_string()
+                        },
+                    ));
+                }
+                if let Some(stage) = other
+                    .strip_prefix("stages.")
+                    .and_then(|r| r.strip_suffix(".motor.no_ignition"))
+                {
+                    fractions_unused()?;
+                    return stages
+                        .iter()
+                        .position(|(name, _)| name == stage)
+                        .map(|stage| FailureKind::StageNoIgnition { stage })
+                        .ok_or_else(|| {
+                            let names: Vec<&str> = stages.iter().map(|(n, _)| n.as_str()).collect();
+                            SdpsError::invalid(
+                                format!("{field}.what"),
+                                format!("\"{other}\""),
+                                format!(
+                                    "stages.<stage>.motor.no_ignition with one of the stages {}",
+                                    names.join(", ")
+                                ),
+                            )
+                        });
+                }
                 if let Some(rest) = other.strip_prefix("stages.") {
                     fractions_unused()?;
                     let found = stages.iter().enumerate().find_map(|(k, (stage, chutes))| {
@@ -367,7 +424,8 @@ impl FailureConfig {
                 }
                 Err(SdpsError::Config(format!(
                     "{field}.what = \"{other}\": expected \"motor.no_ignition\", \"motor.early_burnout\", \
-                     \"recovery.parachutes.<name>\" or \"stages.<stage>.recovery.parachutes.<name>\""
+                     \"motors.<motor>.no_ignition\", \"recovery.parachutes.<name>\", \
+                     \"stages.<stage>.motor.no_ignition\" or \"stages.<stage>.recovery.parachutes.<name>\""
                 )))
             }
         }

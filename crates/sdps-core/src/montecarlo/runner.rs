@@ -182,11 +182,15 @@ impl Plan {
                 )
             })
             .collect();
+        let motor_labels: Vec<String> = crate::case::motor_labels(&case.motor, &case.motors)
+            .into_iter()
+            .map(|(_, label)| label)
+            .collect();
         let mut failures = Vec::new();
         let mut failure_names = Vec::new();
         for (i, f) in config.fail.iter().enumerate() {
             let field = format!("montecarlo.fail[{i}]");
-            let kind = f.resolve(&field, &parachutes, &stage_parachutes)?;
+            let kind = f.resolve(&field, &parachutes, &stage_parachutes, &motor_labels)?;
             if matches!(kind, FailureKind::NoIgnition | FailureKind::EarlyBurnout { .. })
                 && case.motor.kind == MotorKind::None
             {
@@ -194,6 +198,14 @@ impl Plan {
                     "{field}.what = \"{}\": the case has no motor (motor.kind = \"none\")",
                     f.what
                 )));
+            }
+            if let FailureKind::StageNoIgnition { stage } = kind {
+                if case.stages[stage].motor.kind == MotorKind::None {
+                    return Err(SdpsError::Config(format!(
+                        "{field}.what = \"{}\": stage {} has no motor",
+                        f.what, case.stages[stage].name
+                    )));
+                }
             }
             if failure_names.contains(&f.what) {
                 return Err(SdpsError::Config(format!(
@@ -411,6 +423,19 @@ impl Plan {
                     FailureKind::StageParachute { stage, index } => {
                         if let (true, SampleSetup::Staged(s)) = (occurs, &mut sample) {
                             s.dropped[*stage].parachutes[*index].works = false;
+                        }
+                    }
+                    FailureKind::SetMotorNoIgnition { label } => {
+                        if let (true, Some(Motor::Set(set))) = (occurs, sample.upper_mut().motor.as_mut()) {
+                            for m in set.motors.iter_mut().filter(|m| &m.label == label) {
+                                m.motor.thrust_scale = 0.0;
+                            }
+                        }
+                    }
+                    // The stack of phase k flies stage k's motors (and hands them to the dropped stage).
+                    FailureKind::StageNoIgnition { stage } => {
+                        if let (true, SampleSetup::Staged(s)) = (occurs, &mut sample) {
+                            apply_motor_failures(&mut s.phases[*stage], true, None);
                         }
                     }
                 }
