@@ -28,6 +28,7 @@ gives one row: its geopotential, converted to geometric altitude (US 1976 Eq.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Sequence
 
@@ -39,12 +40,13 @@ from sdps.weather.profile import G0_M_S2, Profile, geometric_from_geopotential_h
 __all__ = ["open_dataset", "GridFile", "file_kind"]
 
 GEOPOTENTIAL = ("z",)
-GEOPOTENTIAL_HEIGHT = ("gh", "hgtprs", "hgt", "HGT", "geopotential_height")
-TEMPERATURE = ("t", "tmpprs", "tmp", "air", "TMP", "temperature")
-WIND_EAST = ("u", "ugrdprs", "ugrd", "uwnd", "UGRD", "u_component_of_wind")
-WIND_NORTH = ("v", "vgrdprs", "vgrd", "vwnd", "VGRD", "v_component_of_wind")
-TIME = ("valid_time", "time")
-LEVEL = ("pressure_level", "level", "isobaricInhPa", "lev", "plev", "isobaric")
+GEOPOTENTIAL_HEIGHT = ("gh", "hgtprs", "hgt", "HGT", "geopotential_height", "Geopotential_height_isobaric")
+TEMPERATURE = ("t", "tmpprs", "tmp", "air", "TMP", "temperature", "Temperature_isobaric")
+WIND_EAST = ("u", "ugrdprs", "ugrd", "uwnd", "UGRD", "u_component_of_wind", "u-component_of_wind_isobaric")
+WIND_NORTH = ("v", "vgrdprs", "vgrd", "vwnd", "VGRD", "v_component_of_wind", "v-component_of_wind_isobaric")
+TIME = ("valid_time", "time", "time1", "time2", "time3")
+LEVEL = ("pressure_level", "level", "isobaricInhPa", "lev", "plev", "isobaric", "isobaric1", "isobaric2",
+         "isobaric3")
 LATITUDE = ("latitude", "lat")
 LONGITUDE = ("longitude", "lon")
 MEMBER = ("number", "member", "ens", "realization")
@@ -107,11 +109,7 @@ def open_dataset(path) -> "xarray.Dataset":  # noqa: F821
         if not _have("cfgrib"):
             raise InputError(f"{path}: a GRIB file needs cfgrib (with ecCodes): pip install 'sdps[grib]'",
                              path=str(path))
-        try:
-            return xr.open_dataset(path, engine="cfgrib", indexpath="",
-                                   backend_kwargs={"filter_by_keys": {"typeOfLevel": "isobaricInhPa"}})
-        except Exception as exc:  # cfgrib raises many kinds
-            raise FileFormatError(f"{path}: cannot be read as GRIB pressure levels ({exc})", path=str(path)) from exc
+        return _open_grib(xr, path)
     else:
         raise FileFormatError(f"{path}: not a netCDF or GRIB file (a radiosonde text file is read by "
                               "sdps.weather.read_profile)", path=str(path))
@@ -119,9 +117,89 @@ def open_dataset(path) -> "xarray.Dataset":  # noqa: F821
     for engine in engines:
         try:
             return xr.open_dataset(path, engine=engine)
+        except ValueError as exc:
+            if "decode time" not in str(exc):
+                last = exc
+                continue
+            # GrADS Data Server files (NOMADS GFS/GEFS over OPeNDAP) count "days since
+            # 1-1-1 00:00:0.0" in the standard calendar, which xarray decodes only with
+            # cftime: decode those axes here instead.
+            try:
+                return decode_time_axes(xr.open_dataset(path, engine=engine, decode_times=False))
+            except Exception as exc2:  # try the next engine
+                last = exc2
         except Exception as exc:  # try the next engine
             last = exc
     raise FileFormatError(f"{path}: cannot be read as netCDF ({last})", path=str(path))
+
+
+_UNIT_SECONDS = {"day": 86400.0, "days": 86400.0, "hour": 3600.0, "hours": 3600.0, "minute": 60.0,
+                 "minutes": 60.0, "second": 1.0, "seconds": 1.0}
+
+
+def _julian_to_gregorian_days(year: int, month: int, day: int) -> np.datetime64:
+    """The proleptic Gregorian date of a Julian-calendar date (through its Julian Day
+    Number; Richards, "Mapping Time", 1998): the CF "standard" calendar is Julian
+    before 1582-10-15, so its "1-1-1" is proleptic Gregorian 0000-12-30."""
+    a = (14 - month) // 12
+    y = year + 4800 - a
+    m = month + 12 * a - 3
+    jdn = day + (153 * m + 2) // 5 + 365 * y + y // 4 - 32083
+    return np.datetime64("1970-01-01", "D") + np.timedelta64(jdn - 2440588, "D")
+
+
+def decode_time(values, units: str, calendar: str | None = None) -> np.ndarray:
+    """CF times ``<unit> since <reference>`` as datetime64[s], for the standard,
+    gregorian and proleptic_gregorian calendars (any reference date)."""
+    m = re.fullmatch(r"\s*(\w+)\s+since\s+(\d{1,4})-(\d{1,2})-(\d{1,2})(?:[ T](\d{1,2}):(\d{1,2})(?::([\d.]+))?)?"
+                     r"\s*(Z|UTC|[+-]00:?00)?\s*", str(units))
+    if not m or m.group(1).lower() not in _UNIT_SECONDS:
+        raise FileFormatError(f"time units {units!r}: expected '<days|hours|minutes|seconds> since YYYY-MM-DD'")
+    year, month, day = int(m.group(2)), int(m.group(3)), int(m.group(4))
+    cal = (calendar or "standard").lower()
+    if cal in ("standard", "gregorian") and (year, month, day) < (1582, 10, 15):
+        ref = _julian_to_gregorian_days(year, month, day)
+    elif cal in ("standard", "gregorian", "proleptic_gregorian"):
+        ref = np.datetime64(f"{year:04d}-{month:02d}-{day:02d}", "D")
+    else:
+        raise FileFormatError(f"time calendar {calendar!r}: sdps reads the standard and proleptic_gregorian calendars")
+    seconds = int(m.group(5) or 0) * 3600 + int(m.group(6) or 0) * 60 + float(m.group(7) or 0.0)
+    offset = np.round(np.asarray(values, dtype=float) * _UNIT_SECONDS[m.group(1).lower()] + seconds)
+    return ref.astype("datetime64[s]") + offset.astype("int64").astype("timedelta64[s]")
+
+
+def decode_time_axes(ds):
+    """Decodes the time coordinates of a dataset opened with ``decode_times=False``."""
+    for name in list(ds.coords) + list(ds.data_vars):
+        units = str(ds[name].attrs.get("units", ""))
+        if " since " in units and (name in TIME or name in ("reftime", "step") or name.startswith("time")):
+            decoded = decode_time(ds[name].values, units, ds[name].attrs.get("calendar"))
+            ds = ds.assign_coords({name: (ds[name].dims, decoded)}) if name in ds.coords else ds.assign(
+                {name: (ds[name].dims, decoded)})
+    return ds
+
+
+#: GRIB short names of the fields a profile needs (ecCodes parameter database).
+GRIB_SHORT_NAMES = ("gh", "z", "t", "u", "v")
+
+
+def _open_grib(xr, path: Path):
+    """The pressure-level fields of a GRIB file, one short name at a time: a GFS file
+    holds other fields on other level sets (humidity, vertical velocity, ozone) that
+    cfgrib cannot put in the same hypercube, and it would skip whichever came second."""
+    parts = []
+    for short in GRIB_SHORT_NAMES:
+        try:
+            ds = xr.open_dataset(path, engine="cfgrib", indexpath="",
+                                 backend_kwargs={"filter_by_keys": {"typeOfLevel": "isobaricInhPa", "shortName": short}})
+        except Exception as exc:  # cfgrib raises many kinds
+            raise FileFormatError(f"{path}: cannot be read as GRIB pressure levels ({exc})", path=str(path)) from exc
+        if ds.data_vars:
+            parts.append(ds)
+    if not parts:
+        raise FileFormatError(f"{path}: no GRIB pressure-level field ({', '.join(GRIB_SHORT_NAMES)} on "
+                              "isobaricInhPa)", path=str(path))
+    return xr.merge(parts, join="inner", compat="override", combine_attrs="override")
 
 
 def _find(ds, names: Sequence[str], what: str, path) -> str:

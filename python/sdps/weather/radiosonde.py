@@ -4,16 +4,30 @@ and IGRA version 2 station files (NOAA NCEI, "igra2-data-format.txt").
 A radiosonde is a point measurement: the profile is the station's, not
 interpolated to the launch site (the distance is reported in the profile's notes).
 
-University of Wyoming listing: fixed columns 7 characters wide under the header
-``PRES HGHT TEMP DWPT RELH MIXR DRCT SKNT ...`` (hPa, m, degC, ..., deg, knot),
-heights geopotential; a title line "... Observations at 12Z 23 Feb 2020" and
-"Station latitude:" / "Station longitude:" lines. Levels without height,
-temperature or wind are skipped.
+University of Wyoming listing (the page weather.uwyo.edu serves for TEXT:LIST,
+saved as HTML or as text): fixed columns 7 characters wide under the header
+``PRES HGHT TEMP DWPT RELH MIXR DRCT SKNT THTA THTE THTV`` (hPa, m, degC, ..., deg,
+knot), between dashed lines and inside ``<PRE>`` ... ``</PRE>``; the newer server
+writes ``SPED`` (m/s) instead of ``SKNT`` and may add ``FRPT`` and ``RELI``
+columns (read by name). Heights are geopotential; a blank cell is missing (the
+mandatory levels below the ground have only PRES and HGHT). The title line
+"... Observations at 12Z 23 Feb 2020" gives the time, the "Station latitude:" /
+"Station longitude:" lines the place.
 
-IGRA 2: per sounding a header ``#ID YEAR MONTH DAY HOUR ...`` with LAT (cols 56-62)
-and LON (64-71) in 1e-4 deg, then data records with PRESS (cols 10-15, Pa), GPH
-(17-21, gpm), TEMP (23-27, 0.1 degC), WDIR (41-45, deg) and WSPD (47-51, 0.1 m/s);
--9999 and -8888 are missing. The sounding nearest the launch time is used.
+IGRA 2 ("igra2-data-format.txt", NOAA NCEI): per sounding a header record
+``#ID YEAR MONTH DAY HOUR RELTIME NUMLEV P_SRC NP_SRC LAT LON`` (LAT cols 56-62 and
+LON 64-71 in 1e-4 deg), then NUMLEV data records: LVLTYP1 (col 1), LVLTYP2 (2),
+ETIME (4-8), PRESS (10-15, Pa) and its flag (16), GPH (17-21, gpm) and flag (22),
+TEMP (23-27, 0.1 degC) and flag (28), RH (29-33), DPDP (35-39), WDIR (41-45, deg),
+WSPD (47-51, 0.1 m/s); -9999 is missing and -8888 removed by quality control. The
+sounding nearest the launch time is used.
+
+Both formats leave cells empty at some levels: variable-pressure levels without a
+height, height-only wind levels without pressure, levels without temperature or
+wind. Those are filled from the levels around them where the sounding brackets
+them (height linear in ln p, ln p and temperature and wind linear in height), so
+no measured wind is lost; a level outside the measured range of a quantity is
+left out.
 """
 
 from __future__ import annotations
@@ -51,6 +65,30 @@ def _float(cell: str) -> float:
         return float("nan")
 
 
+def _fill_inside(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """y with its NaNs replaced by linear interpolation in x between finite neighbours
+    (left NaN outside the finite range, or where x itself is NaN)."""
+    y = np.array(y, dtype=float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    if ok.sum() < 2:
+        return y
+    order = np.argsort(x[ok])
+    xs, ys = x[ok][order], y[ok][order]
+    fill = np.isfinite(x) & ~np.isfinite(y) & (x >= xs[0]) & (x <= xs[-1])
+    y[fill] = np.interp(x[fill], xs, ys)
+    return y
+
+
+def _complete(pres_pa, gph_m, temp_k, east, north):
+    """Fills the gaps of a sounding's levels (see the module's notes)."""
+    pres_pa = np.asarray(pres_pa, dtype=float)
+    lnp = np.log(np.where(pres_pa > 0, pres_pa, np.nan))
+    gph = _fill_inside(-lnp, gph_m)                 # height from ln p (-ln p increases with height)
+    lnp = _fill_inside(gph, lnp)                    # ln p from height at height-only levels
+    pres_pa = np.where(np.isfinite(pres_pa), pres_pa, np.exp(lnp))   # measured pressures kept to the bit
+    return (pres_pa, gph, _fill_inside(gph, temp_k), _fill_inside(gph, east), _fill_inside(gph, north))
+
+
 def read_wyoming(path, time=None) -> Profile:
     """Reads a University of Wyoming TEXT:LIST sounding (the first in the file)."""
     path = Path(path)
@@ -68,7 +106,7 @@ def read_wyoming(path, time=None) -> Profile:
             if rows:
                 break
             continue
-        if not ln.strip() or re.match(r"^\s*[A-Za-z]", ln):
+        if not ln.strip() or re.match(r"^\s*[A-Za-z<]", ln):
             if rows:
                 break
             continue
@@ -78,13 +116,19 @@ def read_wyoming(path, time=None) -> Profile:
         raise FileFormatError(f"{path}: the Wyoming listing has no data rows", path=str(path))
     data = np.array(rows)
     col = {n: i for i, n in enumerate(names)}
-    for need in ("PRES", "HGHT", "TEMP", "DRCT", "SKNT"):
+    for need in ("PRES", "HGHT", "TEMP", "DRCT"):
         if need not in col:
             raise FileFormatError(f"{path}: the listing has no {need} column", path=str(path))
-    pres = data[:, col["PRES"]] * 100.0
-    hght = data[:, col["HGHT"]]
-    temp = data[:, col["TEMP"]] + 273.15
-    east, north = wind_components_from(data[:, col["SKNT"]] * KNOT_M_S, data[:, col["DRCT"]])
+    if "SKNT" in col:
+        speed = data[:, col["SKNT"]] * KNOT_M_S
+    elif "SPED" in col:
+        speed = data[:, col["SPED"]]
+    else:
+        raise FileFormatError(f"{path}: the listing has no wind speed column (SKNT in knots or SPED in m/s)",
+                              path=str(path))
+    east, north = wind_components_from(speed, data[:, col["DRCT"]])
+    pres, hght, temp, east, north = _complete(data[:, col["PRES"]] * 100.0, data[:, col["HGHT"]],
+                                              data[:, col["TEMP"]] + 273.15, east, north)
     ok = np.isfinite(pres) & np.isfinite(hght) & np.isfinite(temp) & np.isfinite(east)
     lat = _after(text, r"Station latitude:\s*([-\d.]+)")
     lon = _after(text, r"Station longitude:\s*([-\d.]+)")
@@ -92,8 +136,22 @@ def read_wyoming(path, time=None) -> Profile:
     m = re.search(r"Observations at (\d\d)Z (\d\d) (\w{3}) (\d{4})", text)
     if m:
         when = np.datetime64(f"{m.group(4)}-{MONTHS[m.group(3).lower()]:02d}-{m.group(2)}T{m.group(1)}:00", "s")
+    ok &= _first_of_each_height(np.where(ok, hght, np.nan))
     return Profile(geometric_from_geopotential_height_m(hght[ok]), east[ok], north[ok], temp[ok], pres[ok],
                    source=str(path), latitude_deg=lat, longitude_deg=lon, time=when)
+
+
+def _first_of_each_height(h: np.ndarray) -> np.ndarray:
+    """False at a level whose (whole-metre) height repeats an earlier level's: listings
+    round heights to 1 m, so two close significant levels can share one."""
+    keep = np.ones(h.size, dtype=bool)
+    seen = set()
+    for i, v in enumerate(h):
+        if np.isfinite(v):
+            if v in seen:
+                keep[i] = False
+            seen.add(v)
+    return keep
 
 
 def _after(text: str, pattern: str) -> float | None:
@@ -146,9 +204,10 @@ def read_igra(path, time=None) -> Profile:
         rows.append((_igra_int(ln, 10, 15), _igra_int(ln, 17, 21), _igra_int(ln, 23, 27),
                      _igra_int(ln, 41, 45), _igra_int(ln, 47, 51)))
     data = np.array(rows, dtype=float).reshape(-1, 5)
-    pres, gph, temp = data[:, 0], data[:, 1], data[:, 2] / 10.0 + 273.15
     east, north = wind_components_from(data[:, 4] / 10.0, data[:, 3])
+    pres, gph, temp, east, north = _complete(data[:, 0], data[:, 1], data[:, 2] / 10.0 + 273.15, east, north)
     ok = np.isfinite(pres) & np.isfinite(gph) & np.isfinite(temp) & np.isfinite(east)
+    ok &= _first_of_each_height(np.where(ok, gph, np.nan))
     notes = [] if time is None else [f"IGRA sounding of {when}Z, the nearest to the launch time"]
     return Profile(geometric_from_geopotential_height_m(gph[ok]), east[ok], north[ok], temp[ok], pres[ok],
                    source=f"{path} ({station})", latitude_deg=lat, longitude_deg=lon, time=when, notes=notes)
