@@ -1,11 +1,13 @@
-//! Dryden turbulence: the generated series against the analytic MIL-F-8785C
-//! spectra and autocorrelations, the field's intensities, and its wiring into
+//! Dryden and von Karman turbulence: the generated series against the analytic
+//! MIL-F-8785C spectra and autocorrelations, the field's intensities, and its wiring into
 //! flights (seeded, a Monte Carlo sample a pure function of (seed, index), and
 //! no change to a flight without it).
 
 use sdps_core::case::Case;
+use sdps_core::env::turbulence::von_karman::{LateralVonKarman, LongitudinalVonKarman, LATERAL, LONGITUDINAL};
 use sdps_core::env::turbulence::{
-    LateralProcess, LongitudinalProcess, TurbulenceConfig, TurbulenceField, TurbulenceSpec, FIELD_STEP_M,
+    LateralProcess, LongitudinalProcess, TurbulenceConfig, TurbulenceField, TurbulenceModel, TurbulenceSpec,
+    FIELD_STEP_M,
 };
 use sdps_core::flight::FlightSetup;
 use sdps_core::montecarlo::Plan;
@@ -101,6 +103,81 @@ fn unit_processes_have_the_dryden_spectra_and_unit_variance() {
             "lateral band {band}: {est_y} vs {ref_y}"
         );
     }
+}
+
+/// MIL-F-8785C von Karman spectra of unit intensity and unit scale length.
+fn phi_von_karman_longitudinal(omega: f64) -> f64 {
+    2.0 / PI / (1.0 + (1.339 * omega).powi(2)).powf(5.0 / 6.0)
+}
+fn phi_von_karman_lateral(omega: f64) -> f64 {
+    let a2 = (1.339 * omega).powi(2);
+    (1.0 + 8.0 / 3.0 * a2) / PI / (1.0 + a2).powf(11.0 / 6.0)
+}
+
+#[test]
+fn von_karman_processes_have_the_von_karman_spectra() {
+    // 2^19 samples 0.05 scale lengths apart (26 000 scale lengths), 512 Welch segments.
+    let (n, dxi, m) = (1usize << 19, 0.05, 1024usize);
+    let mut rng = TurbulenceField::rng_for_seed(1797);
+    let mut lon = LongitudinalVonKarman::longitudinal(&mut rng);
+    let mut lat = LateralVonKarman::lateral(&mut rng);
+    let (mut xs, mut ys) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for _ in 0..n {
+        xs.push(lon.value());
+        ys.push(lat.value());
+        lon.step(dxi, &mut rng);
+        lat.step(dxi, &mut rng);
+    }
+    // Variance against the filters' closed form sum r_i r_j P_ij (0.9687 and 0.9623: the
+    // rational forms miss the von Karman tail above 10 rad per scale length); standard
+    // error about sqrt(2 / 13000) = 1.2 %, tolerance 5 % (4 of them).
+    for (name, x, v) in [
+        ("longitudinal", &xs, LONGITUDINAL.variance()),
+        ("lateral", &ys, LATERAL.variance()),
+    ] {
+        assert!(
+            (variance(x) / v - 1.0).abs() < 0.05,
+            "{name} variance {} vs {v}",
+            variance(x)
+        );
+    }
+    // Bands of 5 bins from Omega L = 0.6 to 5.4 (as for Dryden): 512 segments x 5 bins
+    // give 2.0 % standard error per band; the filters' own departure from the analytic
+    // von Karman form is below 3.3 % (longitudinal) and 4.6 % (lateral) there (unit test
+    // of von_karman.rs). Tolerance 12 %: that bias plus over 3.5 standard errors.
+    let bins: Vec<usize> = (5..45).collect();
+    let px = welch(&xs, dxi, m, &bins);
+    let py = welch(&ys, dxi, m, &bins);
+    for band in 0..8 {
+        let r = band * 5..band * 5 + 5;
+        let omega: Vec<f64> = bins[r.clone()]
+            .iter()
+            .map(|&k| 2.0 * PI * k as f64 / (m as f64 * dxi))
+            .collect();
+        let est_x: f64 = px[r.clone()].iter().sum();
+        let est_y: f64 = py[r.clone()].iter().sum();
+        let ref_x: f64 = omega.iter().map(|&o| phi_von_karman_longitudinal(o)).sum();
+        let ref_y: f64 = omega.iter().map(|&o| phi_von_karman_lateral(o)).sum();
+        assert!(
+            (est_x / ref_x - 1.0).abs() < 0.12,
+            "longitudinal band {band}: {est_x} vs {ref_x}"
+        );
+        assert!(
+            (est_y / ref_y - 1.0).abs() < 0.12,
+            "lateral band {band}: {est_y} vs {ref_y}"
+        );
+    }
+    // And it is not the Dryden spectrum: for Omega L = 1.2 to 2.5 (bins 10 to 20) the von
+    // Karman lateral spectrum lies 12 to 18 % below Dryden's (the 1.339 factor moves its
+    // knee). The estimate there (1.3 % standard error) must be nearer the von Karman sum.
+    let band: Vec<f64> = (10..=20).map(|k| 2.0 * PI * k as f64 / (m as f64 * dxi)).collect();
+    let est: f64 = py[5..=15].iter().sum();
+    let vk: f64 = band.iter().map(|&o| phi_von_karman_lateral(o)).sum();
+    let dryden: f64 = band.iter().map(|&o| phi_lateral(o)).sum();
+    assert!(
+        (est - vk).abs() < (est - dryden).abs(),
+        "lateral {est}: von Karman {vk}, Dryden {dryden}"
+    );
 }
 
 #[test]
@@ -216,6 +293,30 @@ fn turbulence_moves_the_flight_by_its_seed_and_only_with_it() {
     });
     let z = landing(&zero_gust);
     assert_eq!((z.0.to_bits(), z.1.to_bits()), (base.0.to_bits(), base.1.to_bits()));
+}
+
+#[test]
+fn von_karman_turbulence_is_seeded_and_differs_from_dryden() {
+    let calm = case_with("");
+    let turbulent = |model: TurbulenceModel, seed: u64| {
+        let mut c = calm.clone();
+        c.environment.turbulence = Some(TurbulenceConfig {
+            model,
+            severity: sdps_core::env::turbulence::Severity::Severe,
+            seed,
+            ..Default::default()
+        });
+        c
+    };
+    let a = landing(&turbulent(TurbulenceModel::VonKarman, 4));
+    let a_again = landing(&turbulent(TurbulenceModel::VonKarman, 4));
+    let dryden = landing(&turbulent(TurbulenceModel::Dryden, 4));
+    assert_eq!(
+        (a.0.to_bits(), a.1.to_bits()),
+        (a_again.0.to_bits(), a_again.1.to_bits())
+    );
+    assert_ne!(a.1, dryden.1);
+    assert_ne!(a.1, landing(&calm).1);
 }
 
 #[test]

@@ -167,7 +167,7 @@ pub struct EnvironmentConfig {
     /// A weather file for the wind and the atmosphere (instead of `wind`).
     #[serde(default)]
     pub weather: Option<WeatherConfig>,
-    /// Dryden turbulence and a 1-cosine gust added to the wind.
+    /// Dryden or von Karman turbulence and a 1-cosine gust added to the wind.
     #[serde(default)]
     pub turbulence: Option<crate::env::TurbulenceConfig>,
 }

@@ -1,5 +1,5 @@
-//! Atmospheric turbulence (the Dryden model of MIL-F-8785C / MIL-HDBK-1797)
-//! and a discrete 1-cosine gust, added to the mean wind.
+//! Atmospheric turbulence (the Dryden and von Karman models of MIL-F-8785C /
+//! MIL-HDBK-1797) and a discrete 1-cosine gust, added to the mean wind.
 //!
 //! # The field the vehicle flies through
 //! MIL-F-8785C gives the turbulence as spectra in space (Taylor's frozen-field
@@ -22,12 +22,17 @@
 //! MIL-HDBK-1797 writes the lateral form with 2 L_v for the same spectrum).
 //! A time history at airspeed V has Phi(omega) = Phi(Omega) / V, omega = V Omega.
 //!
+//! `model = "von_karman"` flies the von Karman spectra instead, through the rational
+//! filters of MIL-HDBK-1797 (see [`von_karman`]), with MIL-F-8785C's von Karman scale
+//! length of 2500 ft above 2000 ft (the low-altitude scales are those of both forms).
+//!
 //! # Intensities and scale lengths (MIL-F-8785C 3.7.2.3, MIL-HDBK-1797 Fig. 260-262)
 //! With h the height above ground in feet (at least 10 ft):
 //! - low altitude (h < 1000 ft): L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2;
 //!   sigma_w = 0.1 W20, sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4, with
 //!   W20 the wind speed at 20 ft (MIL: 15, 30, 45 kt for light, moderate, severe);
-//! - medium and high altitude (h > 2000 ft): L = 1750 ft, sigma_u = sigma_v = sigma_w
+//! - medium and high altitude (h > 2000 ft): L = 1750 ft (Dryden) or 2500 ft (von
+//!   Karman), sigma_u = sigma_v = sigma_w
 //!   from the probability-of-exceedance curves (MIL-F-8785C Fig. 7) of the severity:
 //!   light 1e-2, moderate 1e-3, severe 1e-5;
 //! - from 1000 to 2000 ft both are interpolated linearly in h.
@@ -50,6 +55,8 @@
 //! The 1-cosine gust (MIL-F-8785C 3.7.3, FAR 25.341) in altitude:
 //! v = (V_m / 2) (1 - cos(2 pi (h - h0) / d)) for h0 <= h <= h0 + d, zero elsewhere,
 //! horizontal, from a meteorological direction; its peak V_m is at h0 + d / 2.
+
+pub mod von_karman;
 
 use crate::error::{SdpsError, SdpsResult};
 use nalgebra::Vector3;
@@ -112,10 +119,35 @@ impl Severity {
     }
 }
 
+/// Which spectra the random field has (MIL-F-8785C 3.7.2.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum TurbulenceModel {
+    /// Rational spectra, generated exactly (L = 1750 ft above 2000 ft).
+    #[default]
+    Dryden,
+    /// The von Karman spectra through MIL-HDBK-1797's rational approximations
+    /// (within 4.6 % up to 10 rad per scale length; L = 2500 ft above 2000 ft).
+    VonKarman,
+}
+
+impl TurbulenceModel {
+    /// The medium- and high-altitude scale length, ft (MIL-F-8785C 3.7.2.3).
+    fn high_altitude_scale_ft(self) -> f64 {
+        match self {
+            TurbulenceModel::Dryden => 1750.0,
+            TurbulenceModel::VonKarman => 2500.0,
+        }
+    }
+}
+
 /// The `[environment.turbulence]` section of a case.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TurbulenceConfig {
+    /// "dryden" (default) or "von_karman": the spectra of the random field.
+    #[serde(default)]
+    pub model: TurbulenceModel,
     /// "light" (default), "moderate" or "severe": the MIL-F-8785C intensities.
     #[serde(default)]
     pub severity: Severity,
@@ -182,6 +214,7 @@ pub struct TurbulenceParameters {
 /// The checked turbulence settings of a flight.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TurbulenceSpec {
+    pub model: TurbulenceModel,
     pub severity: Severity,
     pub wind_20ft_m_s: f64,
     /// (height above ground m, sigma m/s) rows replacing the MIL intensities.
@@ -258,6 +291,7 @@ impl TurbulenceSpec {
             ));
         }
         Ok(TurbulenceSpec {
+            model: c.model,
             severity: c.severity,
             wind_20ft_m_s: w20,
             intensity,
@@ -281,13 +315,14 @@ impl TurbulenceSpec {
                 scale_vertical_m: h_ft * FT_M,
             }
         };
+        let scale_high_m = self.model.high_altitude_scale_ft() * FT_M;
         let high = |h_ft: f64| {
             let sigma = interpolate(&POE_ALTITUDE_FT, self.severity.high_altitude_table_ft_s(), h_ft) * FT_M;
             TurbulenceParameters {
                 sigma_horizontal_m_s: sigma,
                 sigma_vertical_m_s: sigma,
-                scale_horizontal_m: 1750.0 * FT_M,
-                scale_vertical_m: 1750.0 * FT_M,
+                scale_horizontal_m: scale_high_m,
+                scale_vertical_m: scale_high_m,
             }
         };
         let mut p = if h_ft <= 1000.0 {
@@ -492,7 +527,26 @@ impl TurbulenceField {
             Vec::with_capacity(nodes),
             Vec::with_capacity(nodes),
         );
-        if spec.random {
+        if spec.random && spec.model == TurbulenceModel::VonKarman {
+            let mut pn = von_karman::LateralVonKarman::lateral(rng);
+            let mut pe = von_karman::LateralVonKarman::lateral(rng);
+            let mut pd = von_karman::LongitudinalVonKarman::longitudinal(rng);
+            for k in 0..nodes {
+                let h = k as f64 * FIELD_STEP_M;
+                let p = spec.parameters_at(h);
+                north.push(p.sigma_horizontal_m_s * pn.value());
+                east.push(p.sigma_horizontal_m_s * pe.value());
+                down.push(if spec.vertical {
+                    p.sigma_vertical_m_s * pd.value()
+                } else {
+                    0.0
+                });
+                let mid = spec.parameters_at(h + 0.5 * FIELD_STEP_M);
+                pn.step(FIELD_STEP_M / mid.scale_horizontal_m, rng);
+                pe.step(FIELD_STEP_M / mid.scale_horizontal_m, rng);
+                pd.step(FIELD_STEP_M / mid.scale_vertical_m, rng);
+            }
+        } else if spec.random {
             let mut pn = LateralProcess::new(rng);
             let mut pe = LateralProcess::new(rng);
             let mut pd = LongitudinalProcess::new(rng);
@@ -620,6 +674,24 @@ mod tests {
         assert_eq!(
             spec(Severity::Light).parameters_at(50000.0 * FT_M).sigma_vertical_m_s,
             0.0
+        );
+    }
+
+    #[test]
+    fn von_karman_scale_length_is_2500_ft_aloft_and_the_low_altitude_one_below() {
+        // MIL-F-8785C 3.7.2.3: 2500 ft for the von Karman form above 2000 ft, 1750 ft for
+        // Dryden; below 1000 ft both forms share L_w = h.
+        let vk = TurbulenceSpec {
+            model: TurbulenceModel::VonKarman,
+            ..spec(Severity::Moderate)
+        };
+        assert!((vk.parameters_at(5000.0 * FT_M).scale_horizontal_m - 2500.0 * FT_M).abs() < 1e-9);
+        assert!(
+            (spec(Severity::Moderate).parameters_at(5000.0 * FT_M).scale_horizontal_m - 1750.0 * FT_M).abs() < 1e-9
+        );
+        assert_eq!(
+            vk.parameters_at(300.0 * FT_M),
+            spec(Severity::Moderate).parameters_at(300.0 * FT_M)
         );
     }
 
