@@ -182,7 +182,7 @@ Station information and sounding indices
 """
 
 IGRA = """#USM00072632 2020 02 23 12 1102    4          cdmp-usm  427000  -834700
-21 -9999  98300A  329B   22B  810  -9999   210    51
+21 -9999  98300A  329B   22B  810 -9999   210    51
 10 -9999  92500   802A   10A  690    50   250   159
 10 -9999  85000  1458A  -31A  630    60   260   190
 20 -9999  70000 -9999  -9999 -9999 -9999 -9999 -9999
@@ -208,6 +208,7 @@ def test_radiosonde_text_is_read(tmp_path):
     assert q.pressure_pa.tolist() == [98300.0, 92500.0, 85000.0]
     assert q.temperature_k[2] == pytest.approx(273.15 - 3.1)
     assert q.speed_m_s[1] == pytest.approx(15.9)
+    assert q.speed_m_s[0] == pytest.approx(5.1) and q.from_deg[0] == pytest.approx(210.0)   # WDIR 41-45, WSPD 47-51
     assert q.latitude_deg == pytest.approx(42.70)
 
 

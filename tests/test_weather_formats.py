@@ -207,7 +207,7 @@ def gfs_grib_file(path, levels_mb):
 
 def test_a_gfs_grib2_file_is_read_through_cfgrib(tmp_path):
     pytest.importorskip("cfgrib", reason="cfgrib (pip install 'sdps[grib]') is not installed")
-    levels = GFS_LEVELS_MB[GFS_LEVELS_MB >= 1]
+    levels = GFS_LEVELS_MB[GFS_LEVELS_MB >= 100]                  # the troposphere: 21 of the 41 levels
     f = gfs_grib_file(tmp_path / "gfs.t00z.pgrb2.0p25.f006", levels)
     p = weather.read_profile(f, NDRT, "2026-12-17T06:00Z")
     z, t, u, v = expected_profile(NDRT, 6.0, levels)

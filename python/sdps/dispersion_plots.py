@@ -28,7 +28,7 @@ from sdps.plots import NoDataError, _limits, _wind_arrow, save_figures, site_axe
 
 __all__ = ["impact_points", "launch_site", "resolve_ellipses", "histogram", "apogee_histogram",
            "landing_distance_histogram", "dispersion_map", "plot_dispersion", "descent_overlay",
-           "save_monte_carlo_plots", "body_runs"]
+           "save_monte_carlo_plots", "body_runs", "monthly_dispersion_map"]
 
 _RUN_COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2"]
 _ELLIPSE_STYLES = {0.5: "-", 0.95: "--", 0.997: ":"}
@@ -306,3 +306,66 @@ def save_monte_carlo_plots(table, summary, outdir, formats: Iterable[str] = ("pn
                                                    nominal=nominal, wind_m_s=wind_m_s)),
     ]
     return save_figures(makers, outdir, formats, dpi)
+
+
+_MONTH_NAMES = ("Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec")
+
+
+def monthly_dispersion_map(runs, probability: float = 0.95, map: bool = True, tiles: bool = False, ax=None,
+                           title: str | None = None, points: bool = True):
+    """One landing ellipse per month on one map (the paper's monthly dispersion studies).
+
+    ``runs``: ``[(month, table, summary), ...]`` with ``month`` 1 to 12 (or a label), all
+    from the same pad. Each month has a colour of the cyclic ``twilight`` map (December
+    beside January), its impact points (``points``) and its ``probability`` ellipse,
+    computed from its impacts (:func:`sdps.ellipses.dispersion_ellipses`); the legend
+    names the month, its impacts and the ellipse's semi-axes.
+    """
+    import matplotlib.pyplot as plt
+
+    if not runs:
+        raise NoDataError("no month to plot")
+    lat0, lon0 = launch_site(runs[0][2])
+    frame = PadFrame(lat0, lon0, 0.0)
+    drawn = []
+    for month, table, summary in runs:
+        pts = impact_points(table)
+        n = pts["impact_north_m"].to_numpy(dtype=float)
+        e = pts["impact_east_m"].to_numpy(dtype=float)
+        ell = dispersion_ellipses(n, e, [probability])[0] if len(n) >= 3 else None
+        drawn.append((month, n, e, ell))
+    if sum(len(d[1]) for d in drawn) == 0:
+        raise NoDataError("no month has impact points to plot")
+    fig = None
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(8.0, 7.5))
+    boxes_e, boxes_n = [], []
+    for _, n, e, ell in drawn:
+        boxes_e.append(e)
+        boxes_n.append(n)
+        if ell is not None:
+            bn, be = ellipse_boundary(ell)
+            boxes_e.append(be)
+            boxes_n.append(bn)
+    xlim, ylim = _limits(np.concatenate(boxes_e) / 1e3, np.concatenate(boxes_n) / 1e3, min_half_km=1.0, pad=0.1)
+    site_axes(ax, frame, xlim, ylim, map=map, tiles=tiles)
+    ax.plot(0, 0, marker="^", color="k", markersize=9, linestyle="none", zorder=6, label="pad")
+    cmap = plt.get_cmap("twilight")
+    for month, n, e, ell in drawn:
+        k = int(month) - 1 if isinstance(month, (int, np.integer)) and 1 <= int(month) <= 12 else None
+        name = _MONTH_NAMES[k] if k is not None else str(month)
+        color = cmap(((k if k is not None else 0) + 0.5) / 12.0)
+        if points:
+            ax.scatter(e / 1e3, n / 1e3, s=6, color=color, alpha=0.35, edgecolors="none", zorder=4)
+        if ell is None:
+            ax.plot([], [], color=color, linewidth=1.6, label=f"{name}: {len(n)} impacts (too few for an ellipse)")
+            continue
+        bn, be = ellipse_boundary(ell)
+        ax.plot(be / 1e3, bn / 1e3, color=color, linewidth=1.6, zorder=5,
+                label=f"{name}: {len(n)} impacts, {ell['semi_major_m'] / 1e3:.2f} x {ell['semi_minor_m'] / 1e3:.2f} km")
+        ax.plot(ell["center_east_m"] / 1e3, ell["center_north_m"] / 1e3, marker="+", color=color, markersize=8,
+                linestyle="none", zorder=5)
+    ax.legend(fontsize=7, loc="best", framealpha=0.85, title=f"{100 * probability:g} % landing ellipse",
+              title_fontsize=7)
+    ax.set_title(title or "Landing dispersion by month", fontsize=10)
+    return fig if fig is not None else ax.figure

@@ -32,6 +32,11 @@ def register(sub) -> None:
     p.add_argument("case", help="the case file (TOML) with a [montecarlo] section")
     p.add_argument("-n", "--samples", type=int, default=None, help="number of flights (default: montecarlo.samples)")
     p.add_argument("--seed", type=int, default=None, help="random seed (default: montecarlo.seed)")
+    p.add_argument("--months", nargs="?", const="all", default=None, metavar="MONTHS",
+                   help="one run per month of the case's [environment.weather] file (e.g. 1-12 or 6,7,8; "
+                        "alone: every month of the file), each sample flying a day of its month; writes the "
+                        "per-month table and one map with every month's landing ellipse (docs/weather.md)")
+    p.add_argument("--hour-utc", type=int, default=None, help="with --months: only the file's times at this hour")
     add_run_options(p)
     p.set_defaults(func=main)
 
@@ -70,6 +75,10 @@ def run(args: argparse.Namespace) -> int:
         raise sdps.InputError(f"--samples = {args.samples}: expected at least 1")
     if args.seed is not None and args.seed < 0:
         raise sdps.InputError(f"--seed = {args.seed}: expected a seed >= 0")
+    if getattr(args, "months", None) is not None:
+        from sdps.weather.monthly import run_command
+
+        return run_command(args, output_dir(args.case, args.output, "months"))
     result = sdps.monte_carlo(args.case, samples=args.samples, seed=args.seed, scheduler=args.scheduler,
                               threads=args.threads, output=output_dir(args.case, args.output, "montecarlo"),
                               resume=args.resume, overwrite=args.overwrite, chunk_size=args.chunk_size,

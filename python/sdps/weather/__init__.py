@@ -30,6 +30,7 @@ __all__ = [
     "file_times",
     "prepare_case",
     "monthly_statistics",
+    "monthly_dispersion",
 ]
 
 
@@ -135,3 +136,11 @@ def monthly_statistics(path, site, altitudes_agl_m=None, ground_m: float | None 
     from sdps.weather.statistics import monthly_statistics as _stats
 
     return _stats(path, site, altitudes_agl_m=altitudes_agl_m, ground_m=ground_m, hour_utc=hour_utc)
+
+
+def monthly_dispersion(case, months=None, **options):
+    """One Monte Carlo per month of the case's multi-year weather file, the landing
+    ellipse of each month on one map (see :mod:`sdps.weather.monthly`)."""
+    from sdps.weather.monthly import monthly_dispersion as _monthly
+
+    return _monthly(case, months=months, **options)

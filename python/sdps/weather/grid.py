@@ -184,14 +184,26 @@ GRIB_SHORT_NAMES = ("gh", "z", "t", "u", "v")
 
 
 def _open_grib(xr, path: Path):
-    """The pressure-level fields of a GRIB file, one short name at a time: a GFS file
-    holds other fields on other level sets (humidity, vertical velocity, ozone) that
-    cfgrib cannot put in the same hypercube, and it would skip whichever came second."""
+    """The pressure-level fields of a GRIB file. A GFS file holds other fields on other
+    level sets (humidity, vertical velocity, ozone) that cfgrib cannot put in the same
+    hypercube (it would skip whichever came second), so only the short names a profile
+    needs are read: in one pass, else one short name at a time, merged on their
+    common levels."""
+
+    def one(names):
+        return xr.open_dataset(path, engine="cfgrib", indexpath="",
+                               backend_kwargs={"filter_by_keys": {"typeOfLevel": "isobaricInhPa", "shortName": names}})
+
+    try:
+        ds = one(list(GRIB_SHORT_NAMES))
+        if all(any(n in ds.data_vars for n in group) for group in (("gh", "z"), ("t",), ("u",), ("v",))):
+            return ds
+    except Exception:  # cfgrib raises many kinds: read the fields one by one below
+        pass
     parts = []
     for short in GRIB_SHORT_NAMES:
         try:
-            ds = xr.open_dataset(path, engine="cfgrib", indexpath="",
-                                 backend_kwargs={"filter_by_keys": {"typeOfLevel": "isobaricInhPa", "shortName": short}})
+            ds = one(short)
         except Exception as exc:  # cfgrib raises many kinds
             raise FileFormatError(f"{path}: cannot be read as GRIB pressure levels ({exc})", path=str(path)) from exc
         if ds.data_vars:
