@@ -68,9 +68,9 @@ impl<const N: usize> ModalFilter<N> {
     pub fn variance(&self) -> f64 {
         let p = self.stationary();
         let mut v = 0.0;
-        for i in 0..N {
-            for j in 0..N {
-                v += self.residues[i] * self.residues[j] * p[i][j];
+        for (ri, row) in self.residues.iter().zip(&p) {
+            for (rj, pij) in self.residues.iter().zip(row) {
+                v += ri * rj * pij;
             }
         }
         v
@@ -98,8 +98,8 @@ fn cholesky<const N: usize>(a: &[[f64; N]; N]) -> [[f64; N]; N] {
     let mut l = [[0.0; N]; N];
     for j in 0..N {
         let mut d = a[j][j];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
+        for v in &l[j][..j] {
+            d -= v * v;
         }
         if d <= 1e-300 {
             continue;
@@ -108,8 +108,8 @@ fn cholesky<const N: usize>(a: &[[f64; N]; N]) -> [[f64; N]; N] {
         l[j][j] = ljj;
         for i in j + 1..N {
             let mut s = a[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
+            for (x, y) in l[i][..j].iter().zip(&l[j][..j]) {
+                s -= x * y;
             }
             l[i][j] = s / ljj;
         }
@@ -187,8 +187,8 @@ impl<const N: usize> VonKarmanProcess<N> {
         }
         let n = normals::<N>(rng);
         let kick = lower_times(&self.noise, &n);
-        for k in 0..N {
-            self.x[k] = self.decay[k] * self.x[k] + kick[k];
+        for ((x, decay), k) in self.x.iter_mut().zip(&self.decay).zip(&kick) {
+            *x = decay * *x + k;
         }
     }
 }
