@@ -260,27 +260,40 @@ def wyoming_row(level, speed_column="SKNT", frost=False) -> str:
 
 
 def wyoming_page(speed_column="SKNT", frost=False) -> str:
-    """The page weather.uwyo.edu/cgi-bin/sounding?TYPE=TEXT:LIST serves (saved as is)."""
+    """The page weather.uwyo.edu serves for TYPE=TEXT:LIST, saved as is: the classic
+    page (knots, a station block after the table) or the newer one (SPED in m/s, an
+    HTML table of indices after it)."""
     names = ["PRES", "HGHT", "TEMP", "DWPT"] + (["FRPT"] if frost else []) + ["RELH"] + (["RELI"] if frost else []) \
         + ["MIXR", "DRCT", speed_column, "THTA", "THTE", "THTV"]
-    units = ["hPa", "m", "C", "C"] + (["C"] if frost else []) + ["%"] + (["%"] if frost else []) \
-        + ["g/kg", "deg", "knot" if speed_column == "SKNT" else "m/s", "K", "K", "K"]
     dashes = "-" * 7 * len(names)
-    lines = ['<HTML>', '<TITLE>University of Wyoming - Radiosonde Data</TITLE>',
-             '<LINK REL="StyleSheet" HREF="/resources/select.css" TYPE="text/css">', '<BODY BGCOLOR="white">',
-             '<H2>72632 DTX White Lake Observations at 12Z 23 Feb 2020</H2>', '<PRE>', dashes,
-             "".join(f"{n:>7}" for n in names), "".join(f"{u:>7}" for u in units) + " ", dashes]
-    lines += [wyoming_row(level, speed_column, frost) for level in ASCENT]
-    lines += ['</PRE><H3>Station information and sounding indices</H3><PRE>',
-              '                         Station identifier: DTX',
-              '                             Station number: 72632',
-              '                           Observation time: 200223/1200',
-              '                           Station latitude: 42.70',
-              '                          Station longitude: -83.47',
-              '                          Station elevation: 329.0',
-              '                            Showalter index: 12.55',
-              '</PRE>', '<P>Description of the ', '<A HREF="/upperair/columns.html">sounding columns and indices</A>.',
-              '<P>', '</BODY></HTML>']
+    if speed_column == "SKNT" and not frost:
+        units = "    hPa     m      C      C      %    g/kg    deg   knot     K      K      K "
+    elif speed_column == "SPED" and not frost:
+        units = "    hPa      m      C      C      %   g/kg    deg    m/s      K      K      K"
+    else:
+        units = "".join(f"{u:>7}" for u in ["hPa", "m", "C", "C", "C", "%", "%", "g/kg", "deg", "knot", "K", "K", "K"])
+    rows = [wyoming_row(level, speed_column, frost) for level in ASCENT]
+    title = "<H2>72632 DTX White Lake Observations at 12Z 23 Feb 2020</H2>"
+    table = [dashes, "".join(f"{n:>7}" for n in names), units, dashes, *rows]
+    if speed_column == "SPED":
+        lines = ["<HTML><BODY>", title, "<PRE>", *table, "</PRE>", "<TABLE>",
+                 "<TR><TD>PWAT</TD><TD>Precipitable water</TD><TD>8.31</TD><TD>millimeter</TD></TR>",
+                 "<TR><TD>LCLP</TD><TD>Lifted Condensation Level</TD><TD>948.0</TD><TD>hectopascal</TD></TR>",
+                 "</TABLE>", "</BODY></HTML>"]
+    else:
+        lines = ['<HTML>', '<TITLE>University of Wyoming - Radiosonde Data</TITLE>',
+                 '<LINK REL="StyleSheet" HREF="/resources/select.css" TYPE="text/css">', '<BODY BGCOLOR="white">',
+                 title, '<PRE>', *table,
+                 '</PRE><H3>Station information and sounding indices</H3><PRE>',
+                 '                         Station identifier: DTX',
+                 '                             Station number: 72632',
+                 '                           Observation time: 200223/1200',
+                 '                           Station latitude: 42.70',
+                 '                          Station longitude: -83.47',
+                 '                          Station elevation: 329.0',
+                 '                            Showalter index: 12.55',
+                 '</PRE>', '<P>Description of the ',
+                 '<A HREF="/upperair/columns.html">sounding columns and indices</A>.', '<P>', '</BODY></HTML>']
     return "\n".join(lines) + "\n"
 
 
