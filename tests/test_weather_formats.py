@@ -414,3 +414,28 @@ def test_an_igra_file_is_read_with_its_missing_values_filled(tmp_path):
     np.testing.assert_allclose(p.speed_m_s[common & (p.pressure_pa != 96400.0)],
                                q.speed_m_s[np.isin(q.pressure_pa, p.pressure_pa[common & (p.pressure_pa != 96400.0)])],
                                atol=0.05 + 1e-12)
+
+
+def test_a_site_across_the_seam_of_a_global_grid_is_interpolated(tmp_path):
+    # NCEP/NCAR Reanalysis names (hgt, air, uwnd, vwnd) on its global 2.5 deg grid, longitude
+    # 0 to 357.5: a site at -1.1 deg (358.9) lies between the last column and the first.
+    lons = np.arange(0.0, 360.0, 2.5)
+    lats = np.array([52.5, 50.0])
+    levels = np.array([1000.0, 850.0, 700.0])
+    k = np.log(1000.0 / levels)[:, None, None]
+    phase = np.radians(lons)[None, None, :]
+    hgt = np.broadcast_to(7000.0 * k + 10.0 * np.cos(phase) + 0.0 * lats[None, :, None], (3, 2, lons.size))
+    uwnd = np.broadcast_to(5.0 + 3.0 * np.sin(phase) + 0.0 * lats[None, :, None], (3, 2, lons.size))
+    dims = ("level", "lat", "lon")
+    ds = xr.Dataset({"hgt": (dims, hgt), "air": (dims, np.broadcast_to(280.0 - 8.0 * k, (3, 2, lons.size))),
+                     "uwnd": (dims, uwnd), "vwnd": (dims, np.zeros((3, 2, lons.size)))},
+                    coords={"level": ("level", levels, {"units": "millibar"}), "lat": lats, "lon": lons})
+    f = tmp_path / "ncep_reanalysis.nc"
+    ds.to_netcdf(f, engine="scipy")
+    p = weather.read_profile(f, (51.0, -1.1))
+    # Reference: linear between 357.5 deg and 360 = 0 deg, weight (358.9 - 357.5) / 2.5.
+    w = 1.4 / 2.5
+    u_ref = (1 - w) * (5.0 + 3.0 * np.sin(np.radians(357.5))) + w * 5.0
+    np.testing.assert_allclose(p.wind_east_m_s, u_ref, rtol=1e-12)
+    h_ref = 7000.0 * np.log(1000.0 / levels) + (1 - w) * 10.0 * np.cos(np.radians(357.5)) + w * 10.0
+    np.testing.assert_allclose(p.altitude_m, R0_GEOPOTENTIAL_M * h_ref / (R0_GEOPOTENTIAL_M - h_ref), rtol=1e-12)

@@ -309,6 +309,18 @@ class GridFile:
         w = (x - s[k]) / (s[k + 1] - s[k])
         return int(order[k]), int(order[k + 1]), float(np.clip(w, 0.0, 1.0))
 
+    def _bracket_longitude(self, lon: float) -> tuple[int, int, float]:
+        """As :meth:`_bracket`, and across the seam of a global grid (0 to 360 - step, or
+        -180 to 180 - step): a site between its last and first columns is between them."""
+        grid = np.asarray(self.ds[self.lon].values, dtype=float)
+        lo, hi = float(np.nanmin(grid)), float(np.nanmax(grid))
+        if grid.size > 2 and not (lo - 1e-9 <= lon <= hi + 1e-9):
+            step = float(np.median(np.abs(np.diff(np.sort(grid)))))
+            if abs(hi - lo + step - 360.0) < 1e-6 * 360.0:
+                x = (lon - hi) % 360.0                     # degrees east of the last column
+                return int(np.argmax(grid)), int(np.argmin(grid)), float(x / step)
+        return self._bracket(grid, lon, self.lon, "site longitude", self.path)
+
     def _at_site(self, name: str, lat: float, lon: float, itime: int | None, member_index: int | None):
         """A variable bilinearly interpolated to (lat, lon): an array by level."""
         da = self.ds[name]
@@ -317,7 +329,7 @@ class GridFile:
         if self.member is not None and self.member in da.dims:
             da = da.isel({self.member: member_index})
         i0, i1, wy = self._bracket(self.ds[self.lat].values, lat, self.lat, "site latitude", self.path)
-        j0, j1, wx = self._bracket(self.ds[self.lon].values, lon, self.lon, "site longitude", self.path)
+        j0, j1, wx = self._bracket_longitude(lon)
         da = da.transpose(self.level, self.lat, self.lon)
         vals = np.asarray(da.isel({self.lat: [i0, i1], self.lon: [j0, j1]}).values, dtype=float)
         return ((1 - wy) * ((1 - wx) * vals[:, 0, 0] + wx * vals[:, 0, 1])
