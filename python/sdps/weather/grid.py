@@ -205,6 +205,9 @@ def _open_grib(xr, path: Path):
         try:
             ds = one(short)
         except Exception as exc:  # cfgrib raises many kinds
+            if "ecCodes" in str(exc) or "eccodes" in str(exc):
+                raise InputError(f"{path}: a GRIB file needs the ecCodes library ({exc}): pip install 'sdps[grib]'",
+                                 path=str(path)) from exc
             raise FileFormatError(f"{path}: cannot be read as GRIB pressure levels ({exc})", path=str(path)) from exc
         if ds.data_vars:
             parts.append(ds)
