@@ -5,6 +5,7 @@ Each module defines ``register(subparsers)``, which adds its parser and sets
 """
 
 from sdps.commands import (aero, atmosphere, import_ork, montecarlo, motor, motors, new, plot, run, schema, sweep,
-                           vehicle, weather)
+                           validate, vehicle, weather)
 
-MODULES = [run, new, import_ork, plot, vehicle, aero, motor, motors, montecarlo, sweep, schema, atmosphere, weather]
+MODULES = [run, new, import_ork, plot, vehicle, aero, motor, motors, montecarlo, sweep, schema, atmosphere, weather,
+           validate]
