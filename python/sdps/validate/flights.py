@@ -109,7 +109,7 @@ FLIGHTS = [
                    "rail inclination 89 +- 1 deg (RocketPy)"),
          Uncertain({"key": "launch.rail.azimuth_deg", "dist": "normal", "sd": 5.0}, "heading 45 +- 5 deg (RocketPy)")],
         record="bella_lui", clock_offset_s=0.2,
-        clock_why="the record's time column is 'time aprox (s)': up to 0.2 s either way", weather=True),
+        clock_why="the record's time column is 'time aprox (s)': up to 0.2 s either way", weather=True, quick=True),
     MeasuredFlight(
         "ndrt-2020", "NDRT 2020, L1395 solid with dual deployment, launch-day ERA5 weather",
         4331.88 * FT, "maximum of the Raven altimeter record, 4,331.88 ft (RocketPy data, Notre Dame Rocket Team)",
@@ -125,7 +125,7 @@ FLIGHTS = [
          Uncertain({"key": "launch.rail.azimuth_deg", "dist": "normal", "sd": 3.0}, "heading 181 +- 3 deg (RocketPy)")],
         record="ndrt", clock_offset_s=0.1,
         clock_why="the altimeter's altitude samples start at 0.044 s on their own time base: up to 0.1 s",
-        weather=True, impulse_sd=0.033, impulse_why="the L1395's total impulse, 3.3 % sd (RocketPy)",
+        weather=True, quick=True, impulse_sd=0.033, impulse_why="the L1395's total impulse, 3.3 % sd (RocketPy)",
         not_in_band="the pitch inertia (83.351 kg m^2 +- 30 % in RocketPy) is not dispersed: alone it breaks the "
         "triangle inequality with the roll and yaw inertias, and it hardly moves the apogee"),
 ]

@@ -46,8 +46,8 @@ CASES = [
     ("atmos_07_sphere_wgs84_wind", "Atmos_07", "sphere with drag in a steady 20 ft/s west wind",
      5e-3, 1e-3, 1e-4, None, DRAG),
 ]
-#: In --quick: one drag-free translational case, the tumbling brick (rotation) and the wind case.
-QUICK = {"Atmos_01", "Atmos_02", "Atmos_07"}
+#: In --quick: all six (about a second each).
+QUICK = {"Atmos_01", "Atmos_02", "Atmos_03", "Atmos_05", "Atmos_06", "Atmos_07"}
 
 
 def reference_ecef_m(ref: pd.DataFrame) -> np.ndarray:

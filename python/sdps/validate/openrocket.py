@@ -120,7 +120,7 @@ def stored_apogees(design_path: Path, simulation: int) -> list[tuple[str, float,
 
 
 @case("openrocket-staged", "openrocket", "staged designs: each stage's apogee against OpenRocket's branches",
-      cost_s=2.0)
+      quick=True, cost_s=1.0)
 def staged(ctx: Context, r: CaseResult) -> None:
     from sdps.openrocket import import_ork
 
