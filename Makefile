@@ -6,7 +6,7 @@ PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.sdps-installed
 SOURCES := $(shell find crates python -name '*.rs' -o -name '*.py' -o -name 'Cargo.toml' 2>/dev/null) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python bench lint install clean
+.PHONY: demo test test-rust test-python validate bench lint install clean
 
 demo: $(STAMP)
 	$(VENV)/bin/sdps run examples/validation-vehicle.toml -o out/validation-vehicle --plots
@@ -20,6 +20,10 @@ test-rust:
 
 test-python: $(STAMP)
 	$(PY) -m pytest -q
+
+# The verification and validation suite (docs/validation/README.md); `make test` runs its --quick set.
+validate: $(STAMP)
+	$(VENV)/bin/sdps validate -o out/validate
 
 bench:
 	cargo bench -p sdps-core

@@ -92,7 +92,7 @@ FLIGHTS = [
         quick=True, impulse_why="the measured thrust curve's total impulse (38,151 N s), 3 % sd: no tolerance is given, "
         "3 % is what RocketPy states for the commercial motors of the other two flights",
         not_in_band="site elevation: the notebook's 1,383.4 is flown as metres; read as feet (421.7 m, Ontario has "
-        "no terrain above 700 m) the apogee changes by the amount in the data (elevation_as_feet)"),
+        "no terrain above 700 m) it is a different flight, given beside the band (full suite)"),
     MeasuredFlight(
         "bella-lui-2020", "Bella Lui 2020, K828FJ solid, launch-day ERA5 weather",
         458.97, "maximum of the filtered flight record (RocketPy data, EPFL Rocket Team)",
@@ -229,7 +229,7 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
             source=f"{band['samples']} flights; band {band['p2_5_m']:,.1f} to {band['p97_5_m']:,.1f} m",
             tolerance=0.0, justification="the band is what the stated uncertain inputs allow: a measured apogee inside "
             "it is explained by them", unit="m")
-    lines = [f"Uncertain inputs (the band's Monte Carlo, {band['samples']} flights, seed 21):"]
+    lines = [f"Uncertain inputs (the band's Monte Carlo, {band['samples']} flights, seed 21):", ""]
     lines += [f"- `{u.vary['key']}` ({u.vary['dist']}): {u.why}" for u in f.uncertain]
     if f.impulse_sd:
         lines.append(f"- total impulse: {f.impulse_why}; flown at -+1 sd (the curve scaled), "
@@ -240,6 +240,7 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
     if f.clock_offset_s:
         lines.append(f"- the record's clock offset: {f.clock_why} (the altitude curve is compared at the best "
                      "offset in that range)")
+    lines.append("")
     lines.append(f"Apogee band: mean {band['mean_m']:,.1f} m, sd {band['sd_m']:,.1f} m, 95 % from "
                  f"{band['p2_5_m']:,.1f} to {band['p97_5_m']:,.1f} m; measured {f.measured_apogee_m:,.1f} m, "
                  f"sdps nominal {apogee:,.1f} m.")
