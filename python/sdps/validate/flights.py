@@ -67,7 +67,8 @@ def ndrt_record(folder: Path) -> pd.DataFrame:
     raw = pd.read_csv(folder / "ndrt_2020_flight_data.csv", skipinitialspace=True)
     raw.columns = [c.strip() for c in raw.columns]
     df = raw[["Time (s)", "Altitude (Ft-AGL)"]].dropna()
-    return pd.DataFrame({"time_s": df["Time (s)"].to_numpy(), "altitude_agl_m": df["Altitude (Ft-AGL)"].to_numpy() * FT})
+    return pd.DataFrame({"time_s": df["Time (s)"].to_numpy(),
+                         "altitude_agl_m": df["Altitude (Ft-AGL)"].to_numpy() * FT})
 
 
 RECORDS = {"bella_lui": bella_lui_record, "ndrt": ndrt_record}
@@ -89,7 +90,8 @@ FLIGHTS = [
          Uncertain({"key": "environment.wind.speed_m_s", "dist": "truncated_normal", "relative_sd": 0.3, "low": 0.0},
                    "the constant 3 m/s wind is a guess for the whole column: 30 % sd")],
         rocketpy=[("RocketPy notebook, stored output", 9238.009), ("RocketPy PR #1156 acceptance test", 9242.183)],
-        quick=True, impulse_why="the measured thrust curve's total impulse (38,151 N s), 3 % sd: no tolerance is given, "
+        quick=True,
+        impulse_why="the measured thrust curve's total impulse (38,151 N s), 3 % sd: no tolerance is given, "
         "3 % is what RocketPy states for the commercial motors of the other two flights",
         not_in_band="site elevation: the notebook's 1,383.4 is flown as metres; read as feet (421.7 m, Ontario has "
         "no terrain above 700 m) it is a different flight, given beside the band (full suite)"),
@@ -266,7 +268,8 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
                 tolerance=f.tolerance * f.measured_apogee_m, justification="the apogee's tolerance, as a height: a "
                 "curve within it everywhere on average", unit="m")
         r.check("time of apogee", s["apogee_time_s"], peak + offsets[best], source="the measured record",
-                tolerance=0.05, justification="RocketPy's criterion 2 % plus the record's clock offset and the flat top "
+                tolerance=0.05,
+                justification="RocketPy's criterion 2 % plus the record's clock offset and the flat top "
                 "of the curve (a 1 m band lasts 0.3 s)", unit="s", relative=True)
         if f.name == "bella-lui-2020":
             falling = rec[(rec["time_s"] > peak + 5) & (rec["altitude_agl_m"] > 50)]
@@ -292,7 +295,8 @@ def plot_flight(path: Path, f: MeasuredFlight, flight: sdps.Flight, rec: pd.Data
     t_apo = flight.summary["apogee_time_s"]
     ax.errorbar([t_apo], [band["mean_m"]], yerr=[[band["mean_m"] - band["p2_5_m"]], [band["p97_5_m"] - band["mean_m"]]],
                 fmt="o", color="tab:blue", capsize=4, ms=3, label="sdps apogee, 95 % band of the uncertain inputs")
-    ax.axhline(f.measured_apogee_m, color="tab:red", ls="--", lw=0.8, label=f"measured apogee {f.measured_apogee_m:,.0f} m")
+    ax.axhline(f.measured_apogee_m, color="tab:red", ls="--", lw=0.8,
+               label=f"measured apogee {f.measured_apogee_m:,.0f} m")
     for i, (source, value) in enumerate(f.rocketpy):
         ax.plot([t_apo + 2 + i], [value], "s", ms=4, label=f"{source}: {value:,.0f} m")
     ax.set(xlabel="time (s)", ylabel="altitude AGL (m)", title=f.title)

@@ -86,12 +86,14 @@ def rotation(ctx: Context, r: CaseResult) -> None:
     w = np.radians(h[["p_deg_s", "q_deg_s", "r_deg_s"]].to_numpy())   # body rates relative to inertial space
     t_rot = 0.5 * np.sum(inertia * w ** 2, axis=1)
     h_mag = np.linalg.norm(inertia * w, axis=1)
-    why = "NASA TM-2015-218675 Atmos_02, as re-derived in docs/validation/nasa-check-cases.md (SIM 1 and 4 hold them to 1e-9)"
+    why = ("NASA TM-2015-218675 Atmos_02, as re-derived in docs/validation/nasa-check-cases.md "
+           "(SIM 1 and 4 hold them to 1e-9)")
     r.check("rotational kinetic energy at t = 0", t_rot[0], 1.889301e-3, source=why, tolerance=1e-6,
             justification="the 7 digits printed", unit="J", relative=True)
     r.check("angular momentum at t = 0", h_mag[0], 5.910019e-3, source=why, tolerance=1e-6,
             justification="the 7 digits printed", unit="kg m^2/s", relative=True)
-    r.check("largest relative change of the rotational kinetic energy", float(np.max(np.abs(t_rot / t_rot[0] - 1))), 0.0,
+    r.check("largest relative change of the rotational kinetic energy",
+            float(np.max(np.abs(t_rot / t_rot[0] - 1))), 0.0,
             source="Euler's equations: torque-free motion conserves it", tolerance=1e-8,
             justification="the case's rtol 1e-10 accumulated over its ~300 steps, with a margin of 30")
     r.check("largest relative change of |angular momentum|", float(np.max(np.abs(h_mag / h_mag[0] - 1))), 0.0,

@@ -138,10 +138,12 @@ def fly_and_compare(ctx: Context, r: CaseResult, example: str, nasa: str, pos_to
         t = sim4["time"].to_numpy()
         pos = np.column_stack([np.interp(t, sim["time"], sim[f"eiPosition_ft_{a}"]) * FT for a in "XYZ"])
         ref_pos = np.column_stack([sim4[f"eiPosition_ft_{a}"] * FT for a in "XYZ"])
-        peers[other.stem.split("_")[-1]] = pd.DataFrame({"time_s": t, "position_m": np.linalg.norm(pos - ref_pos, axis=1)})
+        peers[other.stem.split("_")[-1]] = pd.DataFrame({"time_s": t,
+                                                         "position_m": np.linalg.norm(pos - ref_pos, axis=1)})
     r.data["max_error_over_30_s"] = {"position_m": float(err["position_m"].max()),
                                      "velocity_m_s": float(err["velocity_m_s"].max())}
-    r.check("largest position error over the 30 s", float(err["position_m"].max()), 0.0, source=SOURCE + " (whole solution)",
+    r.check("largest position error over the 30 s", float(err["position_m"].max()), 0.0,
+            source=SOURCE + " (whole solution)",
             tolerance=math.sqrt(3) * pos_tol, justification=why + "; the vector of three components each within "
             "the band", unit="m")
     if ctx.plots:

@@ -32,7 +32,8 @@ def flight_checks(r: CaseResult, script, rows) -> None:
                 justification="the aerodynamics issue's bar: 2 %, above OpenRocket's unseeded 10 % turbulence (~1 %)")
         r.check(f"{label}: maximum speed", row.sdps["maxvelocity"], row.openrocket["maxvelocity"], source=SOURCE,
                 tolerance=0.05, unit="m/s", relative=True,
-                justification="5 %, as tests/test_openrocket_flights.py: the two estimators' transonic drag differs most")
+                justification="5 %, as tests/test_openrocket_flights.py: the two estimators' transonic drag "
+                "differs most")
     failed = [f"{row.design} #{row.simulation}: {row.error}" for row in rows if row.error]
     r.check("stored simulations that fail to import or fly", len(failed), 0, source="every stored simulation",
             tolerance=0, justification="every design imports and flies; what sdps cannot fly as OpenRocket does is "
@@ -49,9 +50,9 @@ def flight_checks(r: CaseResult, script, rows) -> None:
 @case("openrocket-simple-model-rocket", "openrocket", "a-simple-model-rocket.ork, its five stored simulations",
       quick=True, cost_s=1.0)
 def simple(ctx: Context, r: CaseResult) -> None:
-    ctx.need_shared("openrocket", "ork")
     script = load_script(ctx.root, "openrocket_flights")
-    n = len(script.stored(ctx.shared / "openrocket" / "ork" / "a-simple-model-rocket.ork"))
+    folder = ctx.need_shared("openrocket", "ork")
+    n = len(script.stored(folder / "a-simple-model-rocket.ork"))
     flight_checks(r, script, [script.fly("a-simple-model-rocket", i) for i in range(1, n + 1)])
 
 
@@ -78,7 +79,8 @@ def aerodynamics(ctx: Context, r: CaseResult) -> None:
         r.check(f"{d}: mean CP", s["cp_mean_cal"], 0.0, source=source, tolerance=0.1, unit="cal (sdps - OpenRocket)",
                 justification="the aerodynamics issue's bar: 0.1 calibre")
         r.check(f"{d}: mean static margin with OpenRocket's CG", s["margin_mean_cal"], 0.0, source=source,
-                tolerance=0.1, unit="cal (sdps - OpenRocket)", justification="the aerodynamics issue's bar: 0.1 calibre")
+                tolerance=0.1, unit="cal (sdps - OpenRocket)",
+                justification="the aerodynamics issue's bar: 0.1 calibre")
     r.data["bins"] = {res["design"]: res["bins"].to_dict(orient="list") for res in results}
     if ctx.plots:
         r.plots.append(plot_aero(ctx.plot_path(r.name, "cd-cp"), results))
@@ -111,11 +113,12 @@ def stored_apogees(design_path: Path, simulation: int) -> list[tuple[str, float,
 
     sim = list(read_document(design_path).iter("simulation"))[simulation - 1]
     out = []
-    for br in sim.find("flightdata").findall("databranch"):
-        rows = [[float(x) for x in p.text.split(",")] for p in br.iter("datapoint")]
-        df = pd.DataFrame(rows, columns=br.get("types").split(","))
-        sep = [float(e.get("time")) for e in br.iter("event") if e.get("type") == "stageseparation"]
-        out.append((br.get("name"), float(df["Altitude"].max()), max(sep) if sep else 0.0))
+    data = sim.find("flightdata")
+    for br in data.findall("databranch") if data is not None else []:
+        rows = [[float(x) for x in (p.text or "").split(",")] for p in br.iter("datapoint")]
+        df = pd.DataFrame(rows, columns=br.get("types", "").split(","))
+        sep = [float(e.get("time", "0")) for e in br.iter("event") if e.get("type") == "stageseparation"]
+        out.append((br.get("name", ""), float(df["Altitude"].max()), max(sep) if sep else 0.0))
     return out
 
 
@@ -132,7 +135,8 @@ def staged(ctx: Context, r: CaseResult) -> None:
             flight = sdps.simulate(imported.case, record=False)
             stored = stored_apogees(folder / f"{design}.ork", sim)
             tol = 0.03 if design.startswith("two") else 0.04
-            why = bar if tol == 0.03 else "4 %: the three-stage sustainer and middle stage (tests/test_openrocket_staged.py)"
+            why = bar if tol == 0.03 else ("4 %: the three-stage sustainer and middle stage "
+                                           "(tests/test_openrocket_staged.py)")
             r.check(f"{design} #{sim}: sustainer apogee", flight.summary["apogee_agl_m"], stored[0][1],
                     source="OpenRocket 24.12 stored branch", tolerance=tol, unit="m", relative=True, justification=why)
             separated = {e["name"].removeprefix("separation_"): e["time_s"] for e in flight.events
@@ -144,5 +148,6 @@ def staged(ctx: Context, r: CaseResult) -> None:
                 r.check(f"{design} #{sim}: dropped stage {k + 1} apogee", a_ours, a_theirs,
                         source="OpenRocket 24.12 stored branch", tolerance=tol, unit="m", relative=True,
                         justification=why, documented=first,
-                        note="The three-stage design's bottom stage flies 13-15 % low in all three simulations: an open "
+                        note="The three-stage design's bottom stage flies 13-15 % low in all three simulations: "
+                        "an open "
                         "difference (docs/validation/openrocket-import.md)." if first else "")

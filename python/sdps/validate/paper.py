@@ -20,7 +20,8 @@ from sdps.validate._scripts import load_script
 from sdps.validate._toml import tomllib
 from sdps.validate.registry import CaseResult, Context, case
 
-PAPER = "the paper (An Integrated Six Degree-of-Freedom Trajectory Simulator for Hybrid Sounding Rockets), Table 1"
+PAPER = ("the paper (An Integrated Six Degree-of-Freedom Trajectory Simulator for Hybrid Sounding Rockets), "
+         "Table 1")
 
 
 def example(ctx: Context, name: str) -> dict:
@@ -73,9 +74,11 @@ def timestep(ctx: Context, r: CaseResult) -> None:
     why = ("'step-independent' read as within 1e-5 of the converged apogee (15 cm in 15 km), which the paper's Fig. 14 "
            "cannot resolve further; the reference is Dormand-Prince at rtol 1e-12")
     pick = {(row["integrator"], row.get("step_s", row.get("rtol"))): row for row in rows}
-    for key, label, source in ((("euler", 0.002), "Euler at 2 ms", "the paper: Euler is step-independent below 0.002 s"),
+    for key, label, source in ((("euler", 0.002), "Euler at 2 ms",
+                                "the paper: Euler is step-independent below 0.002 s"),
                                (("rk4", 0.1), "RK4 at 0.1 s", "the paper: RK4 is step-independent below 0.01 s "
-                                "(sdps already at 0.1 s: its stability limit is ~0.15 s, docs/validation/timestep-study.md)"),
+                                "(sdps already at 0.1 s: its stability limit is ~0.15 s, "
+                                "docs/validation/timestep-study.md)"),
                                (("dopri45", 1e-8), "Dormand-Prince 5(4) at rtol 1e-8 (the default)",
                                 "sdps's accuracy target for the default integrator (0.1 % of apogee)")):
         row = pick[key]
@@ -148,7 +151,7 @@ def parachute(ctx: Context, r: CaseResult) -> None:
       cost_s=20.0)
 def montecarlo(ctx: Context, r: CaseResult) -> None:
     studies = load_script(ctx.root, "paper_montecarlo_studies")
-    studies.OUT = ctx.out / "paper-montecarlo"       # the script's case files go to the report folder
+    setattr(studies, "OUT", ctx.out / "paper-montecarlo")   # the script's case files go to the report folder
     paper = studies.PAPER
     samples = 500
     source = "the paper, Monte Carlo study"
@@ -169,7 +172,8 @@ def montecarlo(ctx: Context, r: CaseResult) -> None:
             source=source + " 1 (apogee sd 1,151 m of 14,800 m)", tolerance=1.0, unit="%", justification=why)
     r.check("study 1: apogee sd / nominal apogee, as the paper states it (1 s start-up)", sd_pct,
             paper["apogee_sd_pct"], source=source + " 1", tolerance=1.0, unit="%", justification=why, documented=True,
-            note="In a 28.3 m/s wind faster than the 22.5 m/s rail exit, the vehicle weathercocks at launch and reaches "
+            note="In a 28.3 m/s wind faster than the 22.5 m/s rail exit, the vehicle weathercocks at launch and "
+            "reaches "
             "only 2.2 km: the paper's 14.8 km flight needs the wind felt once the vehicle is fast "
             "(docs/validation/montecarlo-paper-studies.md).")
     # Study 2: the wind's direction uniformly random, the wind felt from 5 s.
@@ -179,7 +183,8 @@ def montecarlo(ctx: Context, r: CaseResult) -> None:
     dev = np.hypot(ok["impact_east_m"] - calm["impact_east_m"], ok["impact_north_m"] - calm["impact_north_m"])
     r.check("study 2: mean distance of the impacts from the calm-air impact", float(dev.mean()), paper["mean_dev_m"],
             source=source + " 2", tolerance=0.10, unit="m", relative=True,
-            justification="the paper does not say about which point the deviation is measured, nor the wind's start-up; "
+            justification="the paper does not say about which point the deviation is measured, nor the wind's "
+            "start-up; "
             "10 % is the spread of the plausible choices at 5 s (docs/validation/montecarlo-paper-studies.md)")
     r.check("study 2: sd of that distance", float(dev.std(ddof=1)), paper["sd_dev_m"], source=source + " 2",
             tolerance=0.10, unit="m", relative=True, documented=True, justification="as the mean",

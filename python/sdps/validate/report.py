@@ -89,8 +89,8 @@ def markdown(suite: "SuiteResult") -> str:
             if r.checks:
                 # Each tolerance's reason once, numbered: cases compare many numbers against one band.
                 reasons: list[str] = []
-                lines += ["", "| quantity | sdps | reference | difference | tolerance | outcome | reference source | why |",
-                          "|---|---|---|---|---|---|---|---|"]
+                lines += ["", "| quantity | sdps | reference | difference | tolerance | outcome | reference source "
+                              "| why |", "|---|---|---|---|---|---|---|---|"]
                 for c in r.checks:
                     if c.justification not in reasons:
                         reasons.append(c.justification)
