@@ -166,28 +166,34 @@ def montecarlo(ctx: Context, r: CaseResult) -> None:
     late_nominal = sdps.simulate(studies.vehicle(0.0, 1.0, suppress_wind_s=5.0), record=False).summary["apogee_agl_m"]
     sd_pct = 100 * as_paper.summary["outcomes"]["apogee_agl_m"]["sd"] / nominal
     late_pct = 100 * late.summary["outcomes"]["apogee_agl_m"]["sd"] / late_nominal
-    why = ("the paper states neither the wind direction (from the south the same study gives 7.5 %) nor how the "
-           "coefficients were perturbed; an sd from 500 flights has a sampling error of 3 % of itself (0.25 point)")
+    why = ("twice the sampling error of the two sd's, added: an sd from 500 flights is uncertain by 1/sqrt(2 x 500) "
+           "= 3.2 % of itself, 0.26 point for ours and for the paper's (if it flew as many): 2 x 0.37 = 0.7 point")
     r.check("study 1: apogee sd / nominal apogee, wind felt from 5 s", late_pct, paper["apogee_sd_pct"],
-            source=source + " 1 (apogee sd 1,151 m of 14,800 m)", tolerance=1.0, unit="%", justification=why)
+            source=source + " 1 (apogee sd 1,151 m of 14,800 m)", tolerance=0.7, unit="%", justification=why,
+            note="The paper states neither the wind's direction (from the south the same study gives 7.5 %) nor when "
+            "the wind is first felt; this variant is the one whose nominal flight is the paper's.")
     r.check("study 1: apogee sd / nominal apogee, as the paper states it (1 s start-up)", sd_pct,
-            paper["apogee_sd_pct"], source=source + " 1", tolerance=1.0, unit="%", justification=why, documented=True,
+            paper["apogee_sd_pct"], source=source + " 1", tolerance=0.7, unit="%", justification=why, documented=True,
             note="In a 28.3 m/s wind faster than the 22.5 m/s rail exit, the vehicle weathercocks at launch and "
-            "reaches "
-            "only 2.2 km: the paper's 14.8 km flight needs the wind felt once the vehicle is fast "
+            "reaches only 2.2 km: the paper's 14.8 km flight needs the wind felt once the vehicle is fast "
             "(docs/validation/montecarlo-paper-studies.md).")
     # Study 2: the wind's direction uniformly random, the wind felt from 5 s.
     calm = sdps.simulate(studies.vehicle(None, 1.0), record=False).summary
     ring = run(studies.vehicle(0.0, 1.0, studies.DIRECTION, suppress_wind_s=5.0)).table
     ok = ring[ring["status"] == "ok"]
     dev = np.hypot(ok["impact_east_m"] - calm["impact_east_m"], ok["impact_north_m"] - calm["impact_north_m"])
+    ours_error = float(dev.std(ddof=1)) / math.sqrt(len(dev))
+    theirs_error = paper["sd_dev_m"] / math.sqrt(samples)
+    band = 2 * math.hypot(ours_error, theirs_error) / paper["mean_dev_m"]
     r.check("study 2: mean distance of the impacts from the calm-air impact", float(dev.mean()), paper["mean_dev_m"],
-            source=source + " 2", tolerance=0.10, unit="m", relative=True,
-            justification="the paper does not say about which point the deviation is measured, nor the wind's "
-            "start-up; "
-            "10 % is the spread of the plausible choices at 5 s (docs/validation/montecarlo-paper-studies.md)")
+            source=source + " 2", tolerance=band, unit="m", relative=True,
+            justification=f"twice the sampling error of the two means, added: ours {ours_error:.0f} m "
+            f"({len(dev)} flights), the paper's {theirs_error:.0f} m (its sd of 5,520 m, if it flew as many)",
+            note="The paper does not say about which point the deviation is measured: about the nominal impact "
+            "in the wind from the north it is 9.7 km (docs/validation/montecarlo-paper-studies.md).")
     r.check("study 2: sd of that distance", float(dev.std(ddof=1)), paper["sd_dev_m"], source=source + " 2",
-            tolerance=0.10, unit="m", relative=True, documented=True, justification="as the mean",
+            tolerance=0.1, unit="m", relative=True, documented=True,
+            justification="an sd from 500 flights is uncertain by 3.2 % of itself: 10 % is three times that",
             note="Our impacts form a ring about the calm impact (the displacement depends on the direction only "
             "through the up-wind/down-wind asymmetry), with a small radial spread; the paper's larger sd suggests "
             "impacts that also fill the ring.")
