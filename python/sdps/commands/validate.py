@@ -26,7 +26,7 @@ def main(args: argparse.Namespace) -> int:
 
     if args.list:
         for c in cases():
-            print(f"{c.family:<11} {c.name:<32} {'quick ' if c.quick else '      '}{c.title}")
+            print(f"{c.family:<11} {c.name:<32} {'quick' if c.quick else '':<6}~{c.cost_s:>4.1f} s  {c.title}")
         return 0
     out = args.output or ("out/validate-quick" if args.quick else "out/validate")
     mark = {OK: "pass", FAILED: "FAIL", ERROR: "ERROR", SKIPPED: "skip"}

@@ -247,6 +247,14 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
                  f"{band['p2_5_m']:,.1f} to {band['p97_5_m']:,.1f} m; measured {f.measured_apogee_m:,.1f} m, "
                  f"sdps nominal {apogee:,.1f} m.")
     r.notes.append("\n".join(lines))
+    newer = ctx.shared / "weather" / "ndrt_2020_weather_data_ERA5_new.nc" if ctx.shared else None
+    if f.name == "ndrt-2020" and newer is not None and newer.is_file():
+        # The same day in ERA5's newer download layout (more levels; 2.4 MB, kept in ../shared only).
+        other = copy.deepcopy(case_dict)
+        other["environment"]["weather"]["file"] = str(newer)
+        apogee_newer = fly(other, folder, record=False).summary["apogee_agl_m"]
+        r.check("apogee AGL with the newer ERA5 file of the day", apogee_newer, f.measured_apogee_m,
+                source=f"{f.measured_source}; weather ../shared/validation/weather/{newer.name}", tolerance=f.tolerance, justification=f.tolerance_why, unit="m", relative=True)
     if f.name == "defiance-mk4" and not ctx.quick:
         feet = copy.deepcopy(case_dict)
         feet["launch"]["elevation_m"] = 1383.4 * FT
@@ -308,7 +316,7 @@ def plot_flight(path: Path, f: MeasuredFlight, flight: sdps.Flight, rec: pd.Data
 
 
 def _register(f: MeasuredFlight) -> None:
-    @case(f"flight-{f.name}", "flights", f.title, quick=f.quick, cost_s=3.0)
+    @case(f"flight-{f.name}", "flights", f.title, quick=f.quick, cost_s=2.0)
     def run(ctx: Context, r: CaseResult) -> None:
         run_flight(ctx, r, f)
 

@@ -171,7 +171,7 @@ def plot_errors(path: Path, nasa: str, err: pd.DataFrame, peers: dict, pos_tol: 
 
 
 def _register(example, nasa, title, pos, vel, att, rate, why):
-    @case(f"nasa-{nasa.lower().replace('_', '')}", "nasa", f"{nasa}, {title}", quick=nasa in QUICK, cost_s=0.5)
+    @case(f"nasa-{nasa.lower().replace('_', '')}", "nasa", f"{nasa}, {title}", quick=nasa in QUICK, cost_s=1.5)
     def run(ctx: Context, r: CaseResult) -> None:
         fly_and_compare(ctx, r, example, nasa, pos, vel, att, rate, why)
 

@@ -148,7 +148,7 @@ def parachute(ctx: Context, r: CaseResult) -> None:
 
 
 @case("paper-montecarlo", "paper", "the two Monte Carlo studies: aerodynamic coefficients and wind direction",
-      cost_s=20.0)
+      cost_s=25.0)
 def montecarlo(ctx: Context, r: CaseResult) -> None:
     studies = load_script(ctx.root, "paper_montecarlo_studies")
     setattr(studies, "OUT", ctx.out / "paper-montecarlo")   # the script's case files go to the report folder
