@@ -254,7 +254,8 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
         other["environment"]["weather"]["file"] = str(newer)
         apogee_newer = fly(other, folder, record=False).summary["apogee_agl_m"]
         r.check("apogee AGL with the newer ERA5 file of the day", apogee_newer, f.measured_apogee_m,
-                source=f"{f.measured_source}; weather ../shared/validation/weather/{newer.name}", tolerance=f.tolerance, justification=f.tolerance_why, unit="m", relative=True)
+                source=f"{f.measured_source}; weather ../shared/validation/weather/{newer.name}",
+                tolerance=f.tolerance, justification=f.tolerance_why, unit="m", relative=True)
     if f.name == "defiance-mk4" and not ctx.quick:
         feet = copy.deepcopy(case_dict)
         feet["launch"]["elevation_m"] = 1383.4 * FT
