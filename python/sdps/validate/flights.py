@@ -99,7 +99,8 @@ FLIGHTS = [
         "bella-lui-2020", "Bella Lui 2020, K828FJ solid, launch-day ERA5 weather",
         458.97, "maximum of the filtered flight record (RocketPy data, EPFL Rocket Team)",
         0.04, "RocketPy's criterion is 1.5 % with its full motor and rocket models; this case flies the curve motor "
-        "and Barrowman constants, and its apogee moves ~1 % per 0.02 of Cd, whose own stated spread is 5 %: 4 %",
+        "and Barrowman constants: 4 %, as tests/test_weather_flights.py (the impulse's stated 3 % alone moves the "
+        "apogee 6 %, see the band)",
         [Uncertain({"key": "aerodynamics.scale.cd", "dist": "normal", "relative_sd": 0.05},
                    "RocketPy's stated drag spread (scale factor 1 +- 5 %)"),
          Uncertain({"key": "motor.propellant_mass_kg", "dist": "normal", "relative_sd": 0.03},
@@ -115,8 +116,8 @@ FLIGHTS = [
     MeasuredFlight(
         "ndrt-2020", "NDRT 2020, L1395 solid with dual deployment, launch-day ERA5 weather",
         4331.88 * FT, "maximum of the Raven altimeter record, 4,331.88 ft (RocketPy data, Notre Dame Rocket Team)",
-        0.04, "as Bella Lui: RocketPy's 1.5 % is for its full models; the curve motor and Barrowman constants here, "
-        "with a Cd of 0.44 +- 0.1 stated: 4 %",
+        0.04, "as Bella Lui: RocketPy's 1.5 % is for its full models; the curve motor and Barrowman constants here: "
+        "4 %, as tests/test_weather_flights.py (the impulse's stated 3.3 % alone moves the apogee 4 %)",
         [Uncertain({"key": "aerodynamics.scale.cd", "dist": "normal", "relative_sd": 0.033},
                    "RocketPy's scale factor 1 +- 3.3 % on the constant Cd (its Cd +- 0.1 would be 23 %, a range "
                    "the apogee of 1.3 km excludes)"),
@@ -278,8 +279,8 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
                 "curve within it everywhere on average", unit="m")
         r.check("time of apogee", s["apogee_time_s"], peak + offsets[best], source="the measured record",
                 tolerance=0.05,
-                justification="RocketPy's criterion 2 % plus the record's clock offset and the flat top "
-                "of the curve (a 1 m band lasts 0.3 s)", unit="s", relative=True)
+                justification="RocketPy's criterion 2 % plus the curve's flat top: a record within 1 m of its "
+                "apogee for +-0.45 s (g t^2 / 2 = 1 m), 3-4 % of these apogee times", unit="s", relative=True)
         if f.name == "bella-lui-2020":
             falling = rec[(rec["time_s"] > peak + 5) & (rec["altitude_agl_m"] > 50)]
             rate = -np.polyfit(falling["time_s"], falling["altitude_agl_m"], 1)[0]
