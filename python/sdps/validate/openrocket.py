@@ -64,7 +64,7 @@ def flights(ctx: Context, r: CaseResult) -> None:
 
 
 @case("openrocket-aerodynamics", "openrocket", "CD and CP at every stored step of eight single-stage designs",
-      cost_s=2.0)
+      quick=True, cost_s=2.0)
 def aerodynamics(ctx: Context, r: CaseResult) -> None:
     ctx.need_shared("openrocket", "ork")
     comparison = load_script(ctx.root, "openrocket_aero_comparison")
