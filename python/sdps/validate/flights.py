@@ -269,7 +269,7 @@ def run_flight(ctx: Context, r: CaseResult, f: MeasuredFlight) -> None:
         rec = RECORDS[f.record](folder)
         peak = float(rec["time_s"].iloc[int(rec["altitude_agl_m"].idxmax())])
         offsets = np.linspace(-f.clock_offset_s, f.clock_offset_s, 9)
-        rms = [curve_rms(flight.history, rec, o, peak) for o in offsets]
+        rms = [curve_rms(flight.history, rec, o, peak + o) for o in offsets]
         best = int(np.argmin(rms))
         r.data["ascent_curve"] = {"rms_at_zero_offset_m": rms[len(rms) // 2], "best_offset_s": float(offsets[best]),
                                   "rms_at_best_offset_m": rms[best]}
