@@ -194,8 +194,8 @@ def impulse_sensitivity(case_dict: dict, folder: Path, rel_sd: float) -> dict:
 
 
 def curve_rms(h: pd.DataFrame, rec: pd.DataFrame, offset_s: float, until_s: float) -> float:
-    """RMS of sdps's altitude minus the record's over the record's times up to ``until_s``, with
-    the record's clock shifted by ``offset_s``."""
+    """RMS of sdps's altitude minus the record's at the record's times, its clock shifted by
+    ``offset_s``, from launch to ``until_s`` (both on sdps's clock)."""
     t = rec["time_s"].to_numpy() + offset_s
     keep = (t >= 0) & (t <= until_s)
     ours = np.interp(t[keep], h["time_s"], h["altitude_agl_m"])
