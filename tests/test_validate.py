@@ -34,7 +34,7 @@ def quick(tmp_path_factory):
 
 def test_quick_suite_passes_in_under_two_minutes(quick):
     # The bar: --quick runs in CI through `make test` in under 2 minutes on the 2-core
-    # development machine (measured 25 s there, with ../shared present).
+    # development machine (measured 28 s there, with ../shared present and other builds running).
     res, out, elapsed = quick
     assert res.returncode == 0, res.stdout + res.stderr
     assert elapsed < 120.0, f"--quick took {elapsed:.0f} s"
