@@ -1,7 +1,7 @@
 """Staged flights from Python and the command line: the dropped stages are the flight's ``bodies``,
 written and read back, printed, and refused by the one-body commands with one line.
 
-The physics of the split is checked in crates/sdps-core/tests/staging.rs (momentum conserved, each body
+The physics of the split is checked in crates/sdps-core/tests/suite/staging.rs (momentum conserved, each body
 the free particle in a vacuum); here: the example flies, its parts add up, and the booster's descent
 under its parachute ends at the closed-form terminal speed.
 """

@@ -6,7 +6,7 @@ crates/sdps-core/tests/data/nasa-sim4/ (a U.S. Government work), so the comparis
 clone. Where ../shared/validation/nasa-eom holds SIM 4's whole solution, the state error over the
 30 s is also plotted, beside the spread of the other NASA simulators.
 
-Tolerances are the ones of crates/sdps-core/tests/nasa_check_cases.rs, from the spread of the six
+Tolerances are the ones of crates/sdps-core/tests/suite/nasa_check_cases.rs, from the spread of the six
 NASA simulators themselves (docs/validation/nasa-spread.md).
 """
 

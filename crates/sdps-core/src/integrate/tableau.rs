@@ -3,7 +3,7 @@
 //! Keeping the coefficients as data rather than hand-unrolled code means one
 //! stepper ([`super::Integrator`]) serves every method, and a transcription
 //! error can be caught by checking the order conditions on the table itself
-//! (see `tests/integrators.rs`).
+//! (see `tests/suite/integrators.rs`).
 
 use crate::error::{SdpsError, SdpsResult};
 

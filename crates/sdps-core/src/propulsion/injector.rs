@@ -31,7 +31,7 @@
 //! p2/p1 = 1 downward, which is where the exact search finds it), as the ratio
 //! G_HEM / sqrt(2 rho_l (p1 - p2)), which is smooth and tends to 1 as p2 -> p1;
 //! lookups interpolate it bilinearly. The table reproduces [`hem_flux`] to
-//! 2e-5 relative from 245 to 303 K (tests/propulsion_models.rs).
+//! 2e-5 relative from 245 to 303 K (tests/suite/propulsion_models.rs).
 
 use std::sync::OnceLock;
 

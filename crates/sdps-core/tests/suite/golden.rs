@@ -11,7 +11,7 @@
 //! moving a CG by a micrometre or a reordered sum that changes more than the last
 //! few bits fails, loose enough to survive a compiler's reassociation of a sum.
 //!
-//! A golden changes only on purpose: `SDPS_BLESS=1 cargo test --test golden`
+//! A golden changes only on purpose: `SDPS_BLESS=1 cargo test -p sdps-core --test suite golden::`
 //! rewrites the snapshots, and the commit that carries them says why.
 
 use sdps_core::case::Case;

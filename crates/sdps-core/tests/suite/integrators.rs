@@ -867,7 +867,7 @@ fn steps_dense_output_and_events_do_not_allocate() {
 }
 
 /// Timing of the hot path; run with
-/// `cargo test --release --test integrators -- --ignored --nocapture`.
+/// `cargo test --release --test suite integrators:: -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn bench_step_cost_20_states() {
