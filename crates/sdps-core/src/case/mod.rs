@@ -59,6 +59,10 @@ pub struct Case {
     /// Monte Carlo dispersion settings (`sdps montecarlo`); a single flight ignores them.
     #[serde(default)]
     pub montecarlo: Option<montecarlo::MonteCarloConfig>,
+    /// A design study (`sdps optimize`: design variables, objectives, constraints), read and
+    /// checked by the Python package (docs/optimize.md); kept as written, a flight ignores it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimize: Option<serde_json::Value>,
     /// Folder that relative file paths refer to (the case file's folder).
     #[serde(skip)]
     #[schemars(skip)]
