@@ -19,6 +19,8 @@ from sdps import aero, env, vehicle
 from sdps.flight import Case, Flight, case_schema, load_case, simulate
 from sdps.montecarlo import MonteCarloResult, monte_carlo, sweep
 from sdps.motor import StaticFire, static_fire
+# Callable packages: sdps.optimize(case) runs a study, sdps.sensitivity(case) a sensitivity analysis.
+from sdps import optimize, sensitivity  # noqa: E402
 
 __all__ = [
     "__version__",
@@ -32,6 +34,8 @@ __all__ = [
     "monte_carlo",
     "sweep",
     "MonteCarloResult",
+    "optimize",
+    "sensitivity",
     "static_fire",
     "StaticFire",
     "case_schema",

@@ -6,5 +6,7 @@ Each module defines ``register(subparsers)``, which adds its parser and sets
 
 from sdps.commands import (aero, atmosphere, import_ork, montecarlo, motor, motors, new, plot, run, schema, sweep,
                            vehicle, weather)
+from sdps.commands import optimize, sensitivity
 
-MODULES = [run, new, import_ork, plot, vehicle, aero, motor, motors, montecarlo, sweep, schema, atmosphere, weather]
+MODULES = [run, new, import_ork, plot, vehicle, aero, motor, motors, montecarlo, sweep, schema, atmosphere, weather,
+           optimize, sensitivity]
