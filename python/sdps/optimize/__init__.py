@@ -198,7 +198,7 @@ def _check_quantities(evaluator: CaseEvaluator, study: Study) -> dict:
     base = evaluator([evaluator.baseline()])[0]
     if base["status"] == "invalid_input":
         raise InputError(f"the case as written: {base['reason']}")
-    nominal = {k for k in base["quantities"] if "(" not in k}
+    nominal = {k for k in base["quantities"] if "(" not in k} | {v.key for v in study.variables if v.kind != "choice"}
     columns: set[str] = set()
     if evaluator.robust is not None:
         plan = _core.monte_carlo_plan(evaluator.loaded, 3, 0)

@@ -198,13 +198,20 @@ class CaseEvaluator:
     def __call__(self, batch: Sequence[Mapping[str, Any]]) -> list[dict]:
         payloads = [self.payload(p) for p in batch]
         if self.scheduler:
-            return self._dask(payloads)
-        if len(payloads) == 1 or self.threads == 1:
+            results = self._dask(payloads)
+        elif len(payloads) == 1 or self.threads == 1:
             if len(payloads) == 1 and self.robust is not None:
                 payloads[0]["threads"] = self.threads
-            return [evaluate_payload(p) for p in payloads]
-        with ThreadPoolExecutor(max_workers=min(self.threads, len(payloads))) as pool:
-            return list(pool.map(evaluate_payload, payloads))
+            results = [evaluate_payload(p) for p in payloads]
+        else:
+            with ThreadPoolExecutor(max_workers=min(self.threads, len(payloads))) as pool:
+                results = list(pool.map(evaluate_payload, payloads))
+        # The design's own numbers are quantities too (minimise an oxidizer mass, a fin area...).
+        for params, r in zip(batch, results):
+            for k, v in params.items():
+                if isinstance(v, (int, float)) and not isinstance(v, bool):
+                    r["quantities"].setdefault(k, float(v))
+        return results
 
     def _dask(self, payloads: list[dict]) -> list[dict]:
         if self._client is None:

@@ -102,6 +102,10 @@ def _open(study: Study, storage_path: Path | None, resume: bool, digest: str):
     return s
 
 
+def _design_key(params) -> str:
+    return json.dumps({k: params[k] for k in sorted(params)}, default=str)
+
+
 def _tell(s, trial, study: Study, result: dict) -> None:
     optuna = _optuna()
     q = result.get("quantities", {})
@@ -141,8 +145,21 @@ def run_study(study: Study, evaluate: Callable[[Sequence[dict]], list[dict]], st
         s.sampler = _sampler(study, number)
         return s.ask(fixed_distributions=dists)
 
+    # Flights are deterministic: a design asked again (NSGA-II's crossover can copy a
+    # parent, a step grid repeats points) takes the result of its first evaluation.
+    done: dict[str, dict] = {}
+    for t in s.get_trials(deepcopy=False):
+        a = t.user_attrs.get(_ATTR)
+        if a is not None:
+            done.setdefault(_design_key(t.params), {"status": a["status"], "reason": a["reason"],
+                                                    "quantities": a["quantities"]})
+
     def fly(trials: list) -> None:
-        results = evaluate([dict(t.params) for t in trials])
+        keys = [_design_key(t.params) for t in trials]
+        todo = [i for i, k in enumerate(keys) if k not in done and k not in keys[:i]]
+        for i, r in zip(todo, evaluate([dict(trials[i].params) for i in todo]) if todo else []):
+            done[keys[i]] = r
+        results = [done[k] for k in keys]
         for t, r in zip(trials, results):
             _tell(s, t, study, r)
         if bar is not None:
