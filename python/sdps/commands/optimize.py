@@ -31,14 +31,15 @@ def _output(args: argparse.Namespace) -> Path:
 
 def main(args: argparse.Namespace) -> int:
     import sdps
+    from sdps.optimize import optimize
 
     if args.trials is not None and args.trials < 1:
         raise sdps.InputError(f"--trials = {args.trials}: expected at least 1")
     if args.seed is not None and args.seed < 0:
         raise sdps.InputError(f"--seed = {args.seed}: expected a seed >= 0")
-    result = sdps.optimize(args.case, output=_output(args), resume=args.resume, overwrite=args.overwrite,
-                           trials=args.trials, seed=args.seed, threads=args.threads, scheduler=args.scheduler,
-                           workers=args.workers, progress=not args.no_progress, plots=args.plots)
+    result = optimize(args.case, output=_output(args), resume=args.resume, overwrite=args.overwrite,
+                      trials=args.trials, seed=args.seed, threads=args.threads, scheduler=args.scheduler,
+                      workers=args.workers, progress=not args.no_progress, plots=args.plots)
     print(format_result(result))
     print("\nwrote " + ", ".join(str(p) for p in result.files))
     return 0

@@ -29,14 +29,14 @@ def register(sub) -> None:
 
 def main(args: argparse.Namespace) -> int:
     import sdps
-    from sdps.sensitivity import DEFAULT_OUTCOMES
+    from sdps.sensitivity import DEFAULT_OUTCOMES, sensitivity
 
     if args.seed is not None and args.seed < 0:
         raise sdps.InputError(f"--seed = {args.seed}: expected a seed >= 0")
     output = Path(args.output) if args.output else Path("out") / f"{Path(args.case).stem}-sensitivity"
-    result = sdps.sensitivity(args.case, outcomes=args.outcomes or DEFAULT_OUTCOMES, samples=args.samples,
-                              seed=args.seed, method=args.method, confidence=args.confidence, threads=args.threads,
-                              output=output, progress=not args.no_progress, plots=args.plots)
+    result = sensitivity(args.case, outcomes=args.outcomes or DEFAULT_OUTCOMES, samples=args.samples,
+                         seed=args.seed, method=args.method, confidence=args.confidence, threads=args.threads,
+                         output=output, progress=not args.no_progress, plots=args.plots)
     print(f"{result.settings['flights']} flights; inputs: "
           + "; ".join(f"{i.key} ({i.describe()})" for i in result.inputs) + "\n")
     print(result.table_text())

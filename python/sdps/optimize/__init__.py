@@ -66,14 +66,14 @@ class OptimizeResult:
     def plot_convergence(self):
         from sdps.optimize.plots import convergence_figure
 
-        return convergence_figure(self.history, [t.label for t in self.study.objectives], self.study.directions)
+        return convergence_figure(self.history, [t.axis_label for t in self.study.objectives], self.study.directions)
 
     def plot_pareto(self):
         from sdps.optimize.plots import pareto_figure
 
         if self.pareto is None:
             raise InputError("a Pareto front needs at least two objectives")
-        return pareto_figure(self.history, [t.label for t in self.study.objectives], self.pareto)
+        return pareto_figure(self.history, [t.axis_label for t in self.study.objectives], self.pareto)
 
     def save_plots(self, outdir, formats=("png",), dpi: int = 100) -> list[Path]:
         from sdps.optimize.plots import save_plots

@@ -111,6 +111,12 @@ class Term:
             return f"|{q} - {self.target:g}|"
         return q
 
+    @property
+    def axis_label(self) -> str:
+        """The quantity itself (figures plot it, not |Q - T|)."""
+        q = f"{self.statistic}({self.quantity})" if self.statistic else self.quantity
+        return f"{q} (target {self.target:g})" if self.sense == "target" else q
+
     def score(self, value: float) -> float:
         """The number the optimiser minimises or maximises (objectives)."""
         return abs(value - self.target) if self.sense == "target" else value

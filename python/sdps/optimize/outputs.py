@@ -34,7 +34,10 @@ def _rebase_paths(node: Any, base_dir: Path, out_dir: Path) -> None:
         if isinstance(v, str):
             p = Path(v)
             if v and not p.is_absolute() and (base_dir / p).is_file():
-                node[k] = os.path.relpath((base_dir / p).resolve(), out_dir.resolve())
+                target, here = (base_dir / p).resolve(), out_dir.resolve()
+                # Relative where the two folders share more than the root, else absolute.
+                shared = os.path.commonpath([target, here]) != os.path.abspath(os.sep)
+                node[k] = os.path.relpath(target, here) if shared else str(target)
         elif isinstance(v, (dict, list)):
             _rebase_paths(v, base_dir, out_dir)
 

@@ -45,6 +45,13 @@ def convergence_figure(history: pd.DataFrame, labels: Sequence[str], directions:
                 current = j
             best_raw.append(np.nan if current is None else history.loc[current, col])
         ax.step(history["trial"], best_raw, where="post", color="k", lw=1.5, label="best feasible so far")
+        # Frame the bulk of the trials: a few wild designs (an unstable vehicle) would flatten the rest.
+        values = history.loc[ok, col].to_numpy(dtype=float)
+        values = values[np.isfinite(values)]
+        if values.size >= 10:
+            lo, hi = np.percentile(values, [3, 100])
+            pad = 0.05 * (hi - lo or abs(hi) or 1.0)
+            ax.set_ylim(lo - pad, hi + pad)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         if i == 0:
@@ -84,7 +91,7 @@ def save_plots(result, outdir, formats=("png",), dpi: int = 100) -> list[Path]:
 
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    labels = [t.label for t in result.study.objectives]
+    labels = [t.axis_label for t in result.study.objectives]
     figures = [("convergence", convergence_figure(result.history, labels, result.study.directions))]
     if len(labels) > 1 and result.pareto is not None and len(result.pareto):
         figures.append(("pareto", pareto_figure(result.history, labels, result.pareto)))

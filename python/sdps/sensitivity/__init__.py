@@ -190,6 +190,19 @@ def sensitivity(case, outcomes: Sequence[str] = DEFAULT_OUTCOMES, samples: int =
     return result
 
 
+def _plain(node: Any) -> Any:
+    """JSON-ready: numpy numbers as Python numbers, NaN as null."""
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, (list, tuple)):
+        return [_plain(v) for v in node]
+    if hasattr(node, "item"):
+        node = node.item()
+    if isinstance(node, float) and not np.isfinite(node):
+        return None
+    return node
+
+
 def _write(result: SensitivityResult, plots: bool) -> list[Path]:
     out = result.output
     out.mkdir(parents=True, exist_ok=True)
@@ -207,7 +220,7 @@ def _write(result: SensitivityResult, plots: bool) -> list[Path]:
                "inputs": [{"key": i.key, "distribution": i.describe()} for i in result.inputs],
                "ranked": {o: result.ranked(o).reset_index().to_dict("records") for o in result.outcomes}}
     files.append(out / "sensitivity.json")
-    files[-1].write_text(json.dumps(summary, indent=2, default=lambda v: None if v != v else float(v)) + "\n")
+    files[-1].write_text(json.dumps(_plain(summary), indent=2, allow_nan=False) + "\n")
     if plots:
         files += result.save_plots(out / "plots")
     return files
