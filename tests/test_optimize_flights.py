@@ -174,3 +174,21 @@ def test_a_case_with_an_optimize_section_flies_as_written():
     tree = json.loads(sdps.load_case(EXAMPLES / "optimize-fins.toml").to_json())
     assert tree["optimize"]["objectives"] == [{"maximize": "apogee_agl_m"}]
     assert math.isfinite(f.summary["apogee_agl_m"])
+
+
+def test_deployment_speed_is_a_quantity_of_the_nominal_flight():
+    # A constraint on the main parachute's deployment speed reads the flight summary's
+    # deployments (the peer: sdps.simulate of the same design).
+    tree = _tree("validation-vehicle-parachute.toml")
+    case = sdps.load_case(tree, base_dir=EXAMPLES)
+    settings = {"variables": [{"key": "recovery.parachutes.main.cd", "low": 0.5, "high": 1.5}],
+                "objectives": [{"minimize": "impact_speed_m_s"}],
+                "constraints": [{"quantity": "deployment.main.speed_m_s", "max": 100.0}]}
+    ev = CaseEvaluator(case, config.parse(settings), threads=1)
+    got = ev([{"recovery.parachutes.main.cd": 1.2}])[0]["quantities"]
+    tree["recovery"]["parachutes"][0]["cd"] = 1.2
+    flight = sdps.simulate(sdps.load_case(tree, base_dir=EXAMPLES)).summary
+    (main_chute,) = [d for d in flight["deployments"] if d["name"] == "main"]
+    assert got["deployment.main.speed_m_s"] == main_chute["speed_m_s"]
+    assert got["impact_speed_m_s"] == flight["impact_speed_m_s"]
+    assert got["recovery.parachutes.main.cd"] == 1.2
