@@ -192,3 +192,11 @@ def test_deployment_speed_is_a_quantity_of_the_nominal_flight():
     assert got["deployment.main.speed_m_s"] == main_chute["speed_m_s"]
     assert got["impact_speed_m_s"] == flight["impact_speed_m_s"]
     assert got["recovery.parachutes.main.cd"] == 1.2
+
+
+def test_a_case_without_a_study_is_one_line_and_exit_2(tmp_path, capsys):
+    with pytest.raises(sdps.InputError, match=r"no \[optimize\] section"):
+        sdps.optimize(EXAMPLES / "validation-vehicle.toml")
+    assert main(["optimize", str(EXAMPLES / "validation-vehicle.toml"), "-o", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "docs/optimize.md" in err

@@ -253,17 +253,17 @@ def optimize(case, settings: Mapping[str, Any] | None = None, output: str | os.P
         baseline = _check_quantities(evaluator, study)
         outdir = Path(output) if output is not None else None
         storage = _prepare_folder(outdir, resume, overwrite)
-        try:
+        try:  # the folder stays locked until its outputs are written
             digest = _digest({"case": evaluator.tree, "base_dir": evaluator.base_dir, **study.settings()})
             s = run_study(study, evaluator, storage, resume, digest=digest, progress=progress)
+            history, best, pareto = _summarize(s, study)
+            result = OptimizeResult(study, history, best, pareto, outdir)
+            if outdir is not None:
+                result.files = _write_outputs(result, loaded, case, evaluator, baseline, plots)
         finally:
             _release(outdir)
     finally:
         evaluator.close()
-    history, best, pareto = _summarize(s, study)
-    result = OptimizeResult(study, history, best, pareto, outdir)
-    if outdir is not None:
-        result.files = _write_outputs(result, loaded, case, evaluator, baseline, plots)
     return result
 
 
