@@ -33,7 +33,7 @@ import pandas as pd
 
 from sdps import _core
 from sdps.errors import InputError
-from sdps.optimize import config, keypaths
+from sdps.optimize import config
 from sdps.optimize.config import Study, Term, Variable
 from sdps.optimize.evaluate import CaseEvaluator, FunctionEvaluator, evaluate_payload
 from sdps.optimize.study import STUDY_FILE, best_row, history_table, pareto_mask, run_study

@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
 from sdps.errors import InputError
 
@@ -299,6 +299,9 @@ def _range(section: Any, pad: Any) -> tuple[list[tuple[float, float]], str]:
     if not ok:
         raise _invalid(f"{where}.{name}", points, "a list of at least 3 [a, b] pairs of finite numbers")
     if name == "latitude_longitude_deg":
+        if pad is None:
+            raise InputError(f"{where}.{name}: needs the case's launch site; give north_east_m without a case",
+                             key=f"{where}.{name}")
         lat = [p[0] for p in points]
         if any(abs(x) > 90 for x in lat):
             raise _invalid(f"{where}.{name}", points, "latitudes within [-90, 90] deg")
@@ -367,7 +370,3 @@ def parse(section: Any, pad: Any = None) -> Study:
             raise InputError(f"{t.key}: {t.quantity} needs the range polygon: add [optimize.range] with "
                              f"north_east_m or latitude_longitude_deg", key=t.key, value=t.quantity)
     return study
-
-
-def quantity_names(study: Study) -> Sequence[str]:
-    return [t.quantity for t in study.terms]
