@@ -200,3 +200,20 @@ def test_a_case_without_a_study_is_one_line_and_exit_2(tmp_path, capsys):
     assert main(["optimize", str(EXAMPLES / "validation-vehicle.toml"), "-o", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "docs/optimize.md" in err
+
+
+def test_a_range_in_latitude_and_longitude_is_the_same_polygon_from_the_pad():
+    # Corners of a 30 km square given as geodetic points (PadFrame.to_geodetic, on the
+    # surface through the pad) come back as the same north/east corners: the tangent-plane
+    # drop is undone, so they agree to well below a millimetre.
+    from sdps.geo import PadFrame
+
+    pad = PadFrame(-34.5833, 20.3167, 0.0)
+    square = [(-15000.0, -15000.0), (-15000.0, 15000.0), (15000.0, 15000.0), (15000.0, -15000.0)]
+    lat, lon, _ = pad.to_geodetic([p[0] for p in square], [p[1] for p in square])
+    section = {"variables": [{"key": "a", "low": 0.0, "high": 1.0}], "objectives": [{"maximize": "q"}],
+               "range": {"latitude_longitude_deg": [[float(a), float(b)] for a, b in zip(lat, lon)]}}
+    study = config.parse(section, pad)
+    np.testing.assert_allclose(study.range_north_east_m, square, atol=1e-3)
+    with pytest.raises(sdps.InputError, match="launch site"):
+        config.parse(section)
