@@ -18,8 +18,9 @@ test: test-rust test-python
 test-rust:
 	cargo test -p sdps-core
 
+# Two workers, each test file on one of them (a file's module fixtures are computed once).
 test-python: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n 2 --dist loadfile
 
 # The verification and validation suite (docs/validation/README.md); `make test` runs its --quick set.
 validate: $(STAMP)
