@@ -121,3 +121,31 @@ def test_a_booster_parachute_failure_is_a_failure_of_that_stage():
                                                                  "probability": 0.5}]})
     with pytest.raises(sdps.InputError, match="stages.booster.recovery.parachutes.booster_main"):
         sdps.monte_carlo(sdps.load_case(bad, base_dir=EXAMPLE.parent), threads=1)
+
+
+def test_the_flight_figures_draw_every_body(flight):
+    # The ground track, the 3-D trajectory and the summary's altitude panel carry the dropped
+    # booster's track and landing point beside the sustainer's: the lines drawn are the histories.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from sdps import plots
+
+    booster = flight.bodies[0]
+    fig = plots.ground_track(flight, map=False)
+    ax = fig.axes[0]
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert "booster (dropped)" in labels and any(lb.startswith("booster impact") for lb in labels)
+    line = next(line for line in ax.get_lines() if line.get_label() == "booster (dropped)")
+    assert line.get_xdata() == pytest.approx(booster.history["east_m"].to_numpy() / 1e3)
+    # The axes hold the booster's landing point and the sustainer's.
+    for s in (flight.summary, booster.summary):
+        x, y = s["impact_east_m"] / 1e3, s["impact_north_m"] / 1e3
+        assert ax.get_xlim()[0] <= x <= ax.get_xlim()[1] and ax.get_ylim()[0] <= y <= ax.get_ylim()[1]
+    fig3 = plots.trajectory_3d(flight)
+    assert any(t.get_text() == "booster (dropped)" for t in fig3.axes[0].get_legend().get_texts())
+    summary = plots.summary_figure(flight, map=False)
+    altitude = summary.axes[0]
+    line = next(line for line in altitude.get_lines() if line.get_label() == "booster (dropped)")
+    assert max(line.get_ydata()) == pytest.approx(booster.summary["apogee_agl_m"] / 1e3, rel=1e-3)
+    matplotlib.pyplot.close("all")

@@ -236,6 +236,53 @@ def site_axes(ax, frame: PadFrame, xlim, ylim, map: bool = True, tiles: bool = F
         return "none"
 
 
+_BODY_COLORS = ["#8f3f97", "#1c71d8", "#986a44", "#2ec27e", "#e66100"]
+
+
+def _bodies(flight) -> list:
+    """The dropped stages of a staged flight that have a history (each a Flight), in separation order."""
+    out = []
+    for b in getattr(flight, "bodies", None) or []:
+        h = getattr(b, "history", None)
+        if h is not None and len(h):
+            out.append(b)
+    return out
+
+
+def _body_name(body) -> str:
+    return str(getattr(body, "case_name", "") or body.summary.get("name", "stage"))
+
+
+def _track_extent_km(flight) -> tuple[np.ndarray, np.ndarray]:
+    """East and north of the flight's track and every dropped stage's, km (for the plot limits)."""
+    es, ns = [flight.history["east_m"].to_numpy()], [flight.history["north_m"].to_numpy()]
+    for b in _bodies(flight):
+        es.append(b.history["east_m"].to_numpy())
+        ns.append(b.history["north_m"].to_numpy())
+    return np.concatenate(es) / 1e3, np.concatenate(ns) / 1e3
+
+
+def _draw_bodies(ax, flight, three_d: bool = False) -> None:
+    """Each dropped stage's track from its separation (dashed, a colour per stage) and its landing point."""
+    for k, b in enumerate(_bodies(flight)):
+        color = _BODY_COLORS[k % len(_BODY_COLORS)]
+        h, name = b.history, _body_name(b)
+        e, n = h["east_m"].to_numpy() / 1e3, h["north_m"].to_numpy() / 1e3
+        if three_d:
+            ax.plot(e, n, h["altitude_agl_m"].to_numpy() / 1e3, color=color, linewidth=1.2, linestyle="--",
+                    label=f"{name} (dropped)")
+        else:
+            ax.plot(e, n, color=color, linewidth=1.2, linestyle="--", zorder=3, label=f"{name} (dropped)")
+        s = b.summary
+        if s.get("impact_north_m") is not None:
+            x, y = s["impact_east_m"] / 1e3, s["impact_north_m"] / 1e3
+            label = f"{name} impact, {s.get('impact_distance_m', 0) / 1e3:.2f} km"
+            if three_d:
+                ax.scatter([x], [y], [0.0], marker="X", color=color, s=50, label=label)
+            else:
+                ax.plot(x, y, marker="X", color=color, markersize=9, linestyle="none", zorder=5, label=label)
+
+
 def ground_track(flight, map: bool = True, tiles: bool = False, ax=None):
     """The ground track over the site map: pad, track by phase, events, impact point, wind arrow."""
     import matplotlib.pyplot as plt
@@ -245,8 +292,7 @@ def ground_track(flight, map: bool = True, tiles: bool = False, ax=None):
     fig = None
     if ax is None:
         fig, ax = plt.subplots(figsize=(7.0, 7.0))
-    e_km, n_km = h["east_m"].to_numpy() / 1e3, h["north_m"].to_numpy() / 1e3
-    xlim, ylim = _limits(e_km, n_km)
+    xlim, ylim = _limits(*_track_extent_km(flight))
     site_axes(ax, pad_frame(flight), xlim, ylim, map=map, tiles=tiles)
     _draw_track(ax, flight)
     ax.set_title(_title(flight, "Ground track"), fontsize=10)
@@ -255,9 +301,13 @@ def ground_track(flight, map: bool = True, tiles: bool = False, ax=None):
 
 def _draw_track(ax, flight):
     h = flight.history
+    seen = set()
     for phase, sl in _phase_segments(h):
+        # A phase met again (a staged flight's second burn) is not listed twice.
+        label = phase.replace("_", " ") if phase not in seen else "_nolegend_"
+        seen.add(phase)
         ax.plot(h["east_m"].to_numpy()[sl] / 1e3, h["north_m"].to_numpy()[sl] / 1e3,
-                color=_PHASE_COLORS.get(phase, "k"), linewidth=1.6, zorder=3, label=phase.replace("_", " "))
+                color=_PHASE_COLORS.get(phase, "k"), linewidth=1.6, zorder=3, label=label)
     ax.plot(0, 0, marker="^", color="k", markersize=9, linestyle="none", zorder=5, label="pad")
     for ev, row in _event_rows(flight):
         if ev["name"] in ("apogee", "burnout") or str(ev["name"]).startswith("deploy"):
@@ -269,6 +319,7 @@ def _draw_track(ax, flight):
         ax.plot(s["impact_east_m"] / 1e3, s["impact_north_m"] / 1e3, marker="X", color="#c01c28", markersize=10,
                 linestyle="none", zorder=5, label=f"impact, {s.get('impact_distance_m', 0) / 1e3:.2f} km")
     ax.plot([], [])
+    _draw_bodies(ax, flight)
     wn, we = float(h["wind_north_m_s"].iloc[0]), float(h["wind_east_m_s"].iloc[0])
     _wind_arrow(ax, wn, we, "surface wind")
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
@@ -292,11 +343,12 @@ def trajectory_3d(flight):
         ax.text(row["east_m"] / 1e3, row["north_m"] / 1e3, row["altitude_agl_m"] / 1e3,
                 " " + str(ev["name"]).replace("_", " "), fontsize=7)
     ax.scatter([0], [0], [0], marker="^", color="k", s=40, label="pad")
+    _draw_bodies(ax, flight, three_d=True)
     ax.set_xlabel("east, km")
     ax.set_ylabel("north, km")
     ax.set_zlabel("altitude above pad, km")
     # Equal horizontal scales so the drift reads true; altitude keeps its own scale.
-    xlim, ylim = _limits(e, n, min_half_km=0.5, pad=0.05)
+    xlim, ylim = _limits(*_track_extent_km(flight), min_half_km=0.5, pad=0.05)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
     ax.set_zlim(0, max(float(np.nanmax(z)), 0.1) * 1.05)
@@ -333,7 +385,12 @@ def summary_figure(flight, map: bool = True):
         rows = slice(None) if i == 0 or ascent_end is None else t <= ascent_end
         for column, label, scale in series:
             ax.plot(t[rows], h[column].to_numpy(dtype=float)[rows] * scale, linewidth=1.0, label=label)
-        if len(series) > 1:
+        if i == 0:
+            # Each dropped stage's altitude from its separation.
+            for k, b in enumerate(_bodies(flight)):
+                ax.plot(b.history["time_s"], b.history["altitude_agl_m"] / 1e3, linewidth=1.0, linestyle="--",
+                        color=_BODY_COLORS[k % len(_BODY_COLORS)], label=f"{_body_name(b)} (dropped)")
+        if len(series) > 1 or (i == 0 and _bodies(flight)):
             ax.legend(fontsize=7)
         ax.set_ylabel(ylabel, fontsize=8)
         ax.set_xlabel("time, s", fontsize=8)
@@ -341,7 +398,7 @@ def summary_figure(flight, map: bool = True):
         ax.grid(True, linewidth=0.3)
         _mark_events(ax, flight, label=False, t_max_s=None if i == 0 else ascent_end)
     track = fig.add_subplot(grid[0:2, 2])
-    xlim, ylim = _limits(h["east_m"].to_numpy() / 1e3, h["north_m"].to_numpy() / 1e3)
+    xlim, ylim = _limits(*_track_extent_km(flight))
     site_axes(track, pad_frame(flight), xlim, ylim, map=map)
     _draw_track(track, flight)
     track.tick_params(labelsize=7)
