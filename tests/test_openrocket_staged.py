@@ -4,8 +4,10 @@ dropped stage's apogee against the branches OpenRocket stored inside the design 
 Bars: the issue's 3 % for two-stage-high-power-rocket's sustainer and booster and for
 three-stage-low-power-rocket's middle stage at 4 % (OpenRocket flew with 10 % turbulence from an unsaved seed,
 about 1 % of apogee). three-stage-low-power-rocket's sustainer (-1.3, -1.6, -3.6 %) is held at 4 % and its
-bottom stage (13-15 % low: 22.8 / 26.7, 21.0 / 24.5, 55.2 / 63.8 m) at 20 %: open differences, listed in
-docs/validation/openrocket-import.md.
+bottom stage (13-15 % low: 22.8 / 26.7, 21.0 / 24.5, 55.2 / 63.8 m) at 20 %: once dropped that stage is
+statically unstable (OpenRocket's stored margin -0.68 cal, sdps's -0.85 cal) and tumbles; sdps flies the
+tumble in 6-DOF, OpenRocket switches to its constant tumbling drag (CD 11.3) 0.4 s after the separation
+(docs/validation/openrocket-import.md).
 """
 
 from __future__ import annotations
