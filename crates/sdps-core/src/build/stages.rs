@@ -394,7 +394,10 @@ pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
     // The unlit motors each stack carries: those of the stages above and the upper stage's.
     let mut unlit: Vec<MassProperties> = Vec::with_capacity(n + 1);
     for k in 0..n {
-        unlit.push(loaded_motor(&cases.dropped[k])?);
+        // A dropped stage's stations start at its own fore end: back to the stack's.
+        let m = loaded_motor(&cases.dropped[k])?;
+        let shift = Vector3::new(-cases.dropped_origin_m[k], 0.0, 0.0);
+        unlit.push(MassProperties::new(m.mass_kg, m.cg_m + shift, m.inertia_cg_kg_m2));
     }
     unlit.push(loaded_motor(&cases.upper)?);
     let mut phases = Vec::with_capacity(n + 1);
