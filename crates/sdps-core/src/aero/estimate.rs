@@ -18,6 +18,7 @@ use super::geometry::{AeroGeometry, Segment};
 use super::grid::{ALPHA, MACH, THRUST};
 pub use super::laws::{base_drag, skin_friction, stagnation_drag};
 use super::laws::{forebody_pressure_drag, simpson, MIN_FRICTION_MACH};
+use super::pods::PodGeometry;
 use super::protuberances::{Button, Lug};
 use super::table::{AeroTable, Coef, Rows};
 use crate::env::StandardAtmosphere;
@@ -181,12 +182,14 @@ struct Prepared {
     /// The wetted area of each segment, m^2.
     wet: Vec<f64>,
     nose_base_area: f64,
-    /// The nose's pressure drag law (N09 §3.4.3, App. B).
-    nose_pressure: NosePressureDrag,
+    /// The nose's pressure drag law (N09 §3.4.3, App. B); none for a pod without a nose.
+    nose_pressure: Option<NosePressureDrag>,
     base_area: f64,
     exit_area: f64,
     /// The geometry's default roughness height, m.
     roughness: f64,
+    /// The pod sets (none inside a pod).
+    pods: Vec<PreparedPod>,
 }
 
 /// Drag accounts per component: each estimated term goes to its source's
@@ -207,6 +210,53 @@ impl DragAccount<'_> {
 }
 
 impl Prepared {
+    /// The body with its pod sets. Each pod's friction takes the whole
+    /// vehicle's length (Reynolds number) and body fineness ratio; the
+    /// fineness spans the body pieces of the body and of the pods, as
+    /// OpenRocket's calculateFrictionCD takes the extent and largest radius of
+    /// every body component, pods included.
+    fn with_pods(g: &AeroGeometry, pods: &[PodGeometry], r: &Reference) -> Self {
+        let mut main = Prepared::new(g, r);
+        if pods.is_empty() {
+            return main;
+        }
+        let kept = |p: &Prepared, shift: f64| -> Vec<(f64, f64, f64)> {
+            p.segments
+                .iter()
+                .zip(&p.segment_owner)
+                .filter(|(s, o)| p.owners[**o].cd_override.is_none() && s.x1 > s.x0)
+                .map(|(s, _)| (s.x0 + shift, s.x1 + shift, s.r0.max(s.r1)))
+                .collect()
+        };
+        let mut pieces = kept(&main, 0.0);
+        let prepared: Vec<PreparedPod> = pods
+            .iter()
+            .map(|pod| PreparedPod {
+                count: pod.count as f64,
+                shift_m: pod.position_m,
+                has_nose: pod.geometry.nose.length_m > 0.0 && pod.geometry.nose.diameter_m > 0.0,
+                p: Prepared::new(&pod.geometry, r),
+            })
+            .collect();
+        for pod in &prepared {
+            pieces.extend(kept(&pod.p, pod.shift_m));
+        }
+        if !pieces.is_empty() {
+            let x0 = pieces.iter().map(|p| p.0).fold(f64::MAX, f64::min);
+            let x1 = pieces.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+            let r_max = pieces.iter().map(|p| p.2).fold(0.0, f64::max);
+            main.fineness = (x1 - x0) / (2.0 * r_max);
+        }
+        main.pods = prepared
+            .into_iter()
+            .map(|mut pod| {
+                (pod.p.length, pod.p.fineness) = (main.length, main.fineness);
+                pod
+            })
+            .collect();
+        main
+    }
+
     /// Of a geometry that passed [`AeroGeometry::validate`].
     fn new(g: &AeroGeometry, r: &Reference) -> Self {
         let segments = g.segments();
@@ -237,26 +287,42 @@ impl Prepared {
             segment_owner.push(owner(s.name.as_ref(), format!("body[{i}]"), s.cd_override));
         }
         let mut lifts = Vec::new();
+        // A pod without a nose (a blunt tube, or fins on a phantom body) has a zero-length,
+        // zero-radius nose here: no nose terms, and the stagnation drag of the step up to the
+        // first section (OpenRocket's blunt fore face).
+        let has_nose = ln > 0.0 && rn > 0.0;
         // Nose: CN_alpha = 2 A(l) / A_ref (N09 eq. 3.19); X = (l A(l) - V) / (A(l) - A(0)) (eq. 3.28).
         let nose_volume = simpson(|x| area(cone.radius_m(x)), 0.0, ln, 400);
-        lifts.push(BodyLift {
-            owner: segment_owner[0],
-            cn_alpha: 2.0 * area(rn) / r.area_m2,
-            x_cp: (ln * area(rn) - nose_volume) / area(rn),
-        });
-        let nose_wet = simpson(
-            |x| {
-                let h = 1e-6 * ln;
-                let slope = (cone.radius_m((x + h).min(ln)) - cone.radius_m((x - h).max(0.0))) / (2.0 * h);
-                2.0 * PI * cone.radius_m(x) * (1.0 + slope * slope).sqrt()
-            },
-            1e-6 * ln,
-            ln,
-            400,
-        );
+        if has_nose {
+            lifts.push(BodyLift {
+                owner: segment_owner[0],
+                cn_alpha: 2.0 * area(rn) / r.area_m2,
+                x_cp: (ln * area(rn) - nose_volume) / area(rn),
+            });
+        }
+        let nose_wet = if !has_nose {
+            0.0
+        } else {
+            simpson(
+                |x| {
+                    let h = 1e-6 * ln;
+                    let slope = (cone.radius_m((x + h).min(ln)) - cone.radius_m((x - h).max(0.0))) / (2.0 * h);
+                    2.0 * PI * cone.radius_m(x) * (1.0 + slope * slope).sqrt()
+                },
+                1e-6 * ln,
+                ln,
+                400,
+            )
+        };
         let mut wet = vec![nose_wet];
-        let mut plan_area = simpson(|x| 2.0 * cone.radius_m(x), 0.0, ln, 400);
-        let mut plan_moment = simpson(|x| x * 2.0 * cone.radius_m(x), 0.0, ln, 400);
+        let (mut plan_area, mut plan_moment) = if has_nose {
+            (
+                simpson(|x| 2.0 * cone.radius_m(x), 0.0, ln, 400),
+                simpson(|x| x * 2.0 * cone.radius_m(x), 0.0, ln, 400),
+            )
+        } else {
+            (0.0, 0.0)
+        };
         for (i, s) in segments.iter().enumerate().skip(1) {
             let l = s.x1 - s.x0;
             if (s.r1 - s.r0).abs() > 1e-12 {
@@ -344,17 +410,18 @@ impl Prepared {
             fineness: fineness_length / fineness_diameter,
             lifts,
             plan_area,
-            plan_x: plan_moment / plan_area,
+            plan_x: if plan_area > 0.0 { plan_moment / plan_area } else { 0.0 },
             fins,
             tube_fins,
             lugs,
             buttons,
             wet,
             nose_base_area: area(rn),
-            nose_pressure: NosePressureDrag::new(g.nose.profile(), ln, rn, cone.slope(ln).atan()),
+            nose_pressure: has_nose.then(|| NosePressureDrag::new(g.nose.profile(), ln, rn, cone.slope(ln).atan())),
             base_area: area(last.r1),
             exit_area: PI * g.nozzle_exit_diameter_m.powi(2) / 4.0,
             roughness: g.roughness_m,
+            pods: Vec::new(),
             segment_owner,
             owners,
             segments,
@@ -374,6 +441,45 @@ impl Prepared {
     /// result; at 90 deg it is the crossflow drag; every term is continuous in
     /// alpha over 0..180 deg.
     fn normal_force(&self, m: f64, alpha: f64, a_ref: f64) -> (f64, f64) {
+        let mut sums = self.normal_force_sums(m, alpha, a_ref);
+        // Each pod's components at their stations, once per pod (OpenRocket's
+        // BarrowmanCalculator sums every instance, its CP moved to the axis).
+        for pod in &self.pods {
+            let s = pod.p.normal_force_sums(m, alpha, a_ref);
+            sums.add_shifted(&s, pod.count, pod.shift_m);
+        }
+        let NormalSums {
+            cn,
+            moment,
+            slope,
+            slope_moment,
+        } = sums;
+        let cp = if cn.abs() > 1e-9 * slope.max(1.0) {
+            moment / cn
+        } else if slope > 0.0 {
+            slope_moment / slope
+        } else {
+            0.0
+        };
+        (cn, cp.clamp(0.0, self.extent_m()))
+    }
+
+    /// The aft end of the body or of any pod, m.
+    fn extent_m(&self) -> f64 {
+        self.pods
+            .iter()
+            .map(|p| p.shift_m + p.p.length)
+            .fold(self.length, f64::max)
+    }
+
+    /// The slope of the body components (noses, transitions) of the body and the pods, per rad.
+    fn body_slope(&self) -> f64 {
+        self.lifts.iter().map(|l| l.cn_alpha).sum::<f64>()
+            + self.pods.iter().map(|p| p.count * p.p.body_slope()).sum::<f64>()
+    }
+
+    /// The normal force and its moment about the tip of this body's own components.
+    fn normal_force_sums(&self, m: f64, alpha: f64, a_ref: f64) -> NormalSums {
         let (sa, ca) = alpha.sin_cos();
         let body_shape = 0.5 * (2.0 * alpha).sin() * (alpha / 2.0).cos();
         let cross = sa * sa;
@@ -408,12 +514,12 @@ impl Prepared {
                 t.x0 + 0.5 * t.length,
             );
         }
-        let cp = if cn.abs() > 1e-9 * slope.max(1.0) {
-            moment / cn
-        } else {
-            slope_moment / slope
-        };
-        (cn, cp.clamp(0.0, self.length))
+        NormalSums {
+            cn,
+            moment,
+            slope,
+            slope_moment,
+        }
     }
 
     /// Zero-alpha drag build-up (N09 §3.4), by source and by component.
@@ -475,11 +581,13 @@ impl Prepared {
                 acc.shares[o] += cf(k) * a / a_ref;
             }
         }
-        acc.add(
-            self.segment_owner[0],
-            |d| &mut d.nose_pressure,
-            self.nose_pressure.cd(m) * self.nose_base_area / a_ref,
-        );
+        if let Some(nose) = &self.nose_pressure {
+            acc.add(
+                self.segment_owner[0],
+                |d| &mut d.nose_pressure,
+                nose.cd(m) * self.nose_base_area / a_ref,
+            );
+        }
         for (i, s) in self.segments.iter().enumerate().skip(1) {
             let (a0, a1) = (PI * s.r0 * s.r0, PI * s.r1 * s.r1);
             let l = s.x1 - s.x0;
@@ -565,7 +673,24 @@ impl Prepared {
                 acc.shares[i] += cd;
             }
         }
-        (acc.breakdown, acc.shares)
+        let (mut breakdown, mut shares) = (acc.breakdown, acc.shares);
+        // The pods' friction (on the whole vehicle's Reynolds number and body
+        // fineness, as OpenRocket's calculateFrictionCD), pressure and base
+        // drag, once per pod. A pod has no motor: its base drags power on too.
+        for pod in &self.pods {
+            let (d, pod_shares) = pod.p.drag(m, speed_of_sound, kinematic_viscosity, a_ref);
+            let n = pod.count;
+            breakdown.friction += n * d.friction;
+            breakdown.nose_pressure += n * d.nose_pressure;
+            breakdown.transition_pressure += n * d.transition_pressure;
+            breakdown.fin_pressure += n * d.fin_pressure;
+            breakdown.protuberance += n * d.protuberance;
+            breakdown.overridden += n * d.overridden;
+            breakdown.base_power_off += n * d.base_power_off;
+            breakdown.base_power_on += n * d.base_power_off;
+            shares.extend(pod.shares(&pod_shares));
+        }
+        (breakdown, shares)
     }
 
     /// Damping derivatives (per unit omega d / 2V) about the CG station, the
@@ -604,7 +729,76 @@ impl Prepared {
             out.clp += t.clp(a_ref, d);
             out.cl_forcing += t.roll_forcing(a_ref, d);
         }
+        // The pods' components about the same CG, once per pod; their roll
+        // damping and forcing as about their own axes (the sum OpenRocket makes).
+        for pod in &self.pods {
+            let about = Reference {
+                cg_station_m: r.cg_station_m - pod.shift_m,
+                ..*r
+            };
+            let p = pod.p.damping(m, &about);
+            let n = pod.count;
+            out.clp += n * p.clp;
+            out.cmq += n * p.cmq;
+            out.cn_q += n * p.cn_q;
+            out.cna_fins += n * p.cna_fins;
+            out.cl_forcing += n * p.cl_forcing;
+            out.cn_alpha.extend(pod.shares(&p.cn_alpha));
+        }
         out
+    }
+
+    /// The components' names: the body's, then each pod's (one entry per pod
+    /// set: its share is that of all its pods).
+    fn owner_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.owners.iter().map(|o| o.name.clone()).collect();
+        for pod in &self.pods {
+            names.extend(pod.kept_owners().map(|i| pod.p.owners[i].name.clone()));
+        }
+        names
+    }
+}
+
+/// A normal force and its moment about the tip, with the slope and its moment.
+#[derive(Debug, Clone, Copy, Default)]
+struct NormalSums {
+    cn: f64,
+    moment: f64,
+    slope: f64,
+    slope_moment: f64,
+}
+
+impl NormalSums {
+    /// Adds `count` times a pod's sums, its stations `shift_m` aft of its own origin.
+    fn add_shifted(&mut self, pod: &NormalSums, count: f64, shift_m: f64) {
+        self.cn += count * pod.cn;
+        self.moment += count * (pod.moment + pod.cn * shift_m);
+        self.slope += count * pod.slope;
+        self.slope_moment += count * (pod.slope_moment + pod.slope * shift_m);
+    }
+}
+
+/// A pod set prepared: one pod's geometry (stations from its fore end), how
+/// many pods and where the fore end is.
+struct PreparedPod {
+    count: f64,
+    /// Station of the pod's fore end, m aft of the vehicle's tip.
+    shift_m: f64,
+    /// False when the pod starts without a nose (its placeholder nose has no share).
+    has_nose: bool,
+    p: Prepared,
+}
+
+impl PreparedPod {
+    /// The owners that are components (not a noseless pod's placeholder).
+    fn kept_owners(&self) -> impl Iterator<Item = usize> + '_ {
+        let skip = (!self.has_nose).then_some(self.p.segment_owner[0]);
+        (0..self.p.owners.len()).filter(move |i| Some(*i) != skip)
+    }
+
+    /// One pod's per-component values for all the set's pods.
+    fn shares(&self, per_pod: &[f64]) -> Vec<f64> {
+        self.kept_owners().map(|i| self.count * per_pod[i]).collect()
     }
 }
 
@@ -628,8 +822,20 @@ pub fn mach_points(
     mach: &[f64],
     altitude_m: f64,
 ) -> SdpsResult<Vec<MachPoint>> {
+    mach_points_with_pods(geometry, &[], reference, mach, altitude_m)
+}
+
+/// [`mach_points`] of a body with pod sets ([`PodGeometry`], docs/models/aerodynamics.md "Pods").
+pub fn mach_points_with_pods(
+    geometry: &AeroGeometry,
+    pods: &[PodGeometry],
+    reference: &Reference,
+    mach: &[f64],
+    altitude_m: f64,
+) -> SdpsResult<Vec<MachPoint>> {
     geometry.validate("aerodynamics.geometry")?;
-    let p = Prepared::new(geometry, reference);
+    let p = Prepared::with_pods(geometry, pods, reference);
+    let names = p.owner_names();
     let air = StandardAtmosphere::standard().at(altitude_m)?;
     let nu = air.viscosity_pa_s / air.density_kg_m3;
     Ok(mach
@@ -638,7 +844,7 @@ pub fn mach_points(
             let (drag, cd_shares) = p.drag(m, air.speed_of_sound_m_s, nu, reference.area_m2);
             let (_, cp) = p.normal_force(m, 0.0, reference.area_m2);
             let damp = p.damping(m, reference);
-            let cn_alpha = p.lifts.iter().map(|l| l.cn_alpha).sum::<f64>() + damp.cna_fins;
+            let cn_alpha = p.body_slope() + damp.cna_fins;
             MachPoint {
                 mach: m,
                 drag,
@@ -649,13 +855,12 @@ pub fn mach_points(
                 cmq: damp.cmq,
                 cn_q: damp.cn_q,
                 cl_forcing: damp.cl_forcing,
-                components: p
-                    .owners
+                components: names
                     .iter()
                     .zip(cd_shares)
                     .zip(&damp.cn_alpha)
-                    .map(|((o, cd), cna)| ComponentShare {
-                        name: o.name.clone(),
+                    .map(|((name, cd), cna)| ComponentShare {
+                        name: name.clone(),
                         cd_power_off: cd,
                         cn_alpha_per_rad: *cna,
                     })
@@ -681,6 +886,17 @@ pub fn normal_force(
 /// independence or crossflow principle, Hoerner 1965 p. 3-11) and reverses
 /// with the flow beyond 90 deg.
 pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &EstimateGrid) -> SdpsResult<Estimate> {
+    estimate_table_with_pods(geometry, &[], reference, grid)
+}
+
+/// [`estimate_table`] of a body with pod sets: each pod's components add
+/// their normal force at their stations, their drag and damping, once per pod.
+pub fn estimate_table_with_pods(
+    geometry: &AeroGeometry,
+    pods: &[PodGeometry],
+    reference: &Reference,
+    grid: &EstimateGrid,
+) -> SdpsResult<Estimate> {
     for (name, nodes, lo, hi) in [
         ("mach", &grid.mach, 0.0, 50.0),
         ("alpha_deg", &grid.alpha_deg, 0.0, 180.0),
@@ -693,8 +909,8 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
             ));
         }
     }
-    let points = mach_points(geometry, reference, &grid.mach, grid.altitude_m)?;
-    let p = Prepared::new(geometry, reference);
+    let points = mach_points_with_pods(geometry, pods, reference, &grid.mach, grid.altitude_m)?;
+    let p = Prepared::with_pods(geometry, pods, reference);
     let mut rows = Rows::new();
     for pt in &points {
         for &a_deg in &grid.alpha_deg {
@@ -728,7 +944,7 @@ pub fn estimate_table(geometry: &AeroGeometry, reference: &Reference, grid: &Est
         }
     }
     let mut notes = vec!["estimated from the geometry (Barrowman / Niskanen 2009 build-up)".to_string()];
-    if let Some(fineness) = p.nose_pressure.extrapolated_fineness() {
+    if let Some(fineness) = p.nose_pressure.as_ref().and_then(|n| n.extrapolated_fineness()) {
         notes.push(format!(
             "nose fineness ratio {fineness:.2}: its pressure drag carries Stoney's fineness-3 data \
              (N09 App. B.3) outside the ratios 2..5 where that extrapolation is reasonable"

@@ -592,6 +592,9 @@ impl AeroGeometry {
         for s in self.segments() {
             if x <= s.x1 {
                 if s.is_nose {
+                    if s.x1 <= 0.0 {
+                        return s.r1; // a pod's zero-length nose (none)
+                    }
                     return cone.radius_m(x.max(0.0));
                 }
                 let f = ((x - s.x0) / (s.x1 - s.x0)).clamp(0.0, 1.0);
@@ -615,6 +618,20 @@ impl AeroGeometry {
         roughness_m: f64,
         nozzle_exit_diameter_m: f64,
         surface: &dyn Fn(&str) -> ComponentSurface,
+    ) -> SdpsResult<Self> {
+        Self::from_components(vehicle, roughness_m, nozzle_exit_diameter_m, surface, true)
+    }
+
+    /// [`AeroGeometry::from_vehicle`]; without `nose_required`, a vehicle
+    /// without a nose cone at station 0 (a pod that starts with a tube, or a
+    /// pod of fins on a phantom body) takes a zero-length, zero-radius nose,
+    /// which the estimate leaves out (its first section then has a blunt face).
+    pub(crate) fn from_components(
+        vehicle: &Vehicle,
+        roughness_m: f64,
+        nozzle_exit_diameter_m: f64,
+        surface: &dyn Fn(&str) -> ComponentSurface,
+        nose_required: bool,
     ) -> SdpsResult<Self> {
         let mut nose = None;
         let mut pieces: Vec<Piece> = Vec::new();
@@ -724,9 +741,23 @@ impl AeroGeometry {
                 _ => {}
             }
         }
-        let nose = nose.ok_or_else(|| {
-            SdpsError::Config("vehicle.components: no nose cone at position_m = 0 for the aerodynamics estimate".into())
-        })?;
+        let nose = match nose {
+            Some(n) => n,
+            None if !nose_required => NoseGeometry {
+                shape: NoseShape::Conical,
+                shape_parameter: None,
+                length_m: 0.0,
+                diameter_m: 0.0,
+                roughness_m: None,
+                cd_override: None,
+                name: None,
+            },
+            None => {
+                return Err(SdpsError::Config(
+                    "vehicle.components: no nose cone at position_m = 0 for the aerodynamics estimate".into(),
+                ))
+            }
+        };
         let (is_outer, body_end) = outer_chain(nose.length_m, nose.diameter_m / 2.0, &pieces);
         let pieces: Vec<Piece> = pieces
             .into_iter()

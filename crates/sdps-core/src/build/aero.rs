@@ -22,8 +22,8 @@
 
 use super::parts::vehicle_parts;
 use crate::aero::{
-    estimate_table, AeroTable, Coef, CoefficientScale, ComponentSurface, DragOverride, Estimate, EstimateGrid,
-    Reference, TableAero,
+    estimate_table_with_pods, AeroTable, Coef, CoefficientScale, ComponentSurface, DragOverride, Estimate,
+    EstimateGrid, PodGeometry, Reference, TableAero,
 };
 use crate::case::derived::{reference_area_m2, reference_lengths_m};
 use crate::case::{AeroConfig, Case};
@@ -402,6 +402,7 @@ pub const DEFAULT_ROUGHNESS_M: f64 = 60e-6;
 /// the damping about the dry vehicle's CG.
 pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
     let from_components;
+    let mut pods = Vec::new();
     let geometry = match (&case.aerodynamics.geometry, vehicle_parts(case)?) {
         (Some(g), _) => g,
         (None, Some(parts)) => {
@@ -418,11 +419,22 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
                 }
             };
             from_components = crate::aero::AeroGeometry::from_vehicle(
-                &parts.fixed_vehicle(),
+                &parts.main_body_vehicle(),
                 DEFAULT_ROUGHNESS_M,
                 case.motor.nozzle.as_ref().map_or(0.0, |n| n.exit_diameter_m),
                 &surface,
             )?;
+            // Each pod set's pod, the same surfaces by component name.
+            for set in &case.vehicle.pods {
+                pods.push(PodGeometry::from_vehicle(
+                    &set.name,
+                    set.count,
+                    set.radial_offset_m,
+                    &parts.pod_vehicle(&set.name),
+                    DEFAULT_ROUGHNESS_M,
+                    &surface,
+                )?);
+            }
             &from_components
         }
         (None, None) => {
@@ -440,7 +452,7 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
         altitude_m: case.aerodynamics.estimate_altitude_m,
         ..EstimateGrid::default()
     };
-    estimate_table(geometry, &reference, &grid)
+    estimate_table_with_pods(geometry, &pods, &reference, &grid)
 }
 
 /// Centre of mass of the empty vehicle, m aft of the nose tip.

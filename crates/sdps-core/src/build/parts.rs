@@ -40,9 +40,23 @@ pub enum PartKind {
 /// One component, converted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Part {
+    /// The component's name; a pod's copy is "<name> (pod <i>)", i from 1.
     pub name: String,
     pub shape: ComponentShape,
     pub kind: PartKind,
+    /// The pod a copy belongs to; None on the main body.
+    pub pod: Option<PodCopy>,
+}
+
+/// Which pod of which set a part is a copy in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PodCopy {
+    /// The pod set's name (`[[vehicle.pods]]`).
+    pub set: String,
+    /// The pod, from 0 (at the set's `angle_deg`).
+    pub index: u32,
+    /// The case component's name.
+    pub component: String,
 }
 
 /// The vehicle's components in case order, converted and checked, and the
@@ -106,6 +120,7 @@ impl VehicleParts {
         let mut guides: Vec<RailGuide> = self
             .parts
             .iter()
+            .filter(|p| p.pod.is_none()) // a pod's guides do not ride the vehicle's rail
             .filter_map(|p| match &p.kind {
                 PartKind::Fixed(c) => match &c.shape {
                     Shape::LaunchLug(l) => Some(RailGuide {
@@ -129,6 +144,41 @@ impl VehicleParts {
             .collect();
         guides.sort_by(|a, b| a.fore_station_m.total_cmp(&b.fore_station_m));
         guides
+    }
+
+    /// The rigid parts of the main body (no pod), as a [`Vehicle`]: the outer
+    /// shape the aerodynamics estimate takes for the main body.
+    pub fn main_body_vehicle(&self) -> Vehicle {
+        Vehicle::from_components(
+            self.parts
+                .iter()
+                .filter(|p| p.pod.is_none())
+                .filter_map(|p| match &p.kind {
+                    PartKind::Fixed(c) => Some(c.clone()),
+                    _ => None,
+                })
+                .collect(),
+        )
+    }
+
+    /// One pod of the set `set` on the vehicle axis, under its components'
+    /// own names: the outer shape of the pod the aerodynamics estimate takes
+    /// (every pod of a set is the same body; the estimate sums them).
+    pub fn pod_vehicle(&self, set: &str) -> Vehicle {
+        Vehicle::from_components(
+            self.parts
+                .iter()
+                .filter_map(|p| match (&p.kind, &p.pod) {
+                    (PartKind::Fixed(c), Some(pod)) if pod.set == set && pod.index == 0 => {
+                        let mut on_axis = c.clone();
+                        on_axis.name = pod.component.clone();
+                        (on_axis.offset_y_m, on_axis.offset_z_m, on_axis.roll_rad) = (0.0, 0.0, 0.0);
+                        Some(on_axis)
+                    }
+                    _ => None,
+                })
+                .collect(),
+        )
     }
 
     /// The furthest aft station any component reaches, m.
@@ -681,6 +731,7 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
         return Ok(None);
     }
     let materials = materials(&v.materials)?;
+    check_pod_sets(case)?;
     let mut names = HashSet::new();
     let mut parts = Vec::with_capacity(v.components.len());
     for (i, c) in v.components.iter().enumerate() {
@@ -733,6 +784,27 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             materials: &materials,
         };
         let kind = convert(&r, case)?;
+        if let Some(pod) = &c.pod {
+            let set = pod_set(case, c, pod)?;
+            let PartKind::Fixed(comp) = kind else {
+                return Err(SdpsError::invalid(
+                    component_key(&c.name, "pod"),
+                    format!("{pod:?}"),
+                    "no pod for a fuel_grain or oxidizer_tank (the motor's propellant flies in the main body)",
+                ));
+            };
+            parts.extend(pod_copies(&comp, set).into_iter().map(|copy| Part {
+                name: copy.0.name.clone(),
+                shape: c.shape,
+                kind: PartKind::Fixed(copy.0),
+                pod: Some(PodCopy {
+                    set: pod.clone(),
+                    index: copy.1,
+                    component: c.name.clone(),
+                }),
+            }));
+            continue;
+        }
         let dup = match kind {
             PartKind::Grain { .. } => parts.iter().any(|p: &Part| matches!(p.kind, PartKind::Grain { .. })),
             PartKind::Tank { .. } => parts.iter().any(|p: &Part| matches!(p.kind, PartKind::Tank { .. })),
@@ -749,6 +821,7 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             name: c.name.clone(),
             shape: c.shape,
             kind,
+            pod: None,
         });
     }
     let mut out = VehicleParts {
@@ -758,6 +831,95 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
     };
     propellant(case, &mut out)?;
     Ok(Some(out))
+}
+
+/// `vehicle.pods.<name>.<field>`.
+pub fn pod_key(name: &str, field: &str) -> String {
+    format!("vehicle.pods.{name}.{field}")
+}
+
+/// Checks `[[vehicle.pods]]`: unique names, at least one pod, a finite ring.
+fn check_pod_sets(case: &Case) -> SdpsResult<()> {
+    let mut names = HashSet::new();
+    for (i, p) in case.vehicle.pods.iter().enumerate() {
+        if p.name.trim().is_empty() || p.name.contains('.') || !names.insert(p.name.as_str()) {
+            return Err(SdpsError::invalid(
+                format!("vehicle.pods[{i}].name"),
+                format!("{:?}", p.name),
+                "a non-empty name without dots, used by no other pod set",
+            ));
+        }
+        if p.count == 0 {
+            return Err(SdpsError::invalid(pod_key(&p.name, "count"), p.count, "at least 1 pod"));
+        }
+        bounds::within(
+            &pod_key(&p.name, "radial_offset_m"),
+            p.radial_offset_m,
+            bounds::MAX_DIMENSION_M,
+            "m",
+        )?;
+        crate::error::require_non_negative(&pod_key(&p.name, "radial_offset_m"), p.radial_offset_m)?;
+        crate::error::require_finite(&pod_key(&p.name, "angle_deg"), p.angle_deg)?;
+        if !case
+            .vehicle
+            .components
+            .iter()
+            .any(|c| c.pod.as_deref() == Some(p.name.as_str()))
+        {
+            return Err(SdpsError::invalid(
+                pod_key(&p.name, "name"),
+                format!("{:?}", p.name),
+                "a pod set that some component names in its `pod` (this one is empty)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The pod set a component names in `pod`.
+fn pod_set<'a>(case: &'a Case, c: &ComponentConfig, pod: &str) -> SdpsResult<&'a crate::case::vehicle::PodSetConfig> {
+    case.vehicle.pods.iter().find(|p| p.name == pod).ok_or_else(|| {
+        let known: Vec<&str> = case.vehicle.pods.iter().map(|p| p.name.as_str()).collect();
+        SdpsError::invalid(
+            component_key(&c.name, "pod"),
+            format!("{pod:?}"),
+            if known.is_empty() {
+                "the name of a [[vehicle.pods]] set (the case has none)".to_string()
+            } else {
+                format!("the name of a [[vehicle.pods]] set ({})", known.join(", "))
+            },
+        )
+    })
+}
+
+/// The roll angles of a pod set's pods, rad: `angle_deg + 360 i / count`.
+pub fn pod_angles_rad(set: &crate::case::vehicle::PodSetConfig) -> Vec<f64> {
+    (0..set.count)
+        .map(|i| set.angle_deg.to_radians() + 2.0 * PI * i as f64 / set.count as f64)
+        .collect()
+}
+
+/// A pod component's copy in each pod: the component as placed in the pod
+/// (its offsets and roll about the pod's axis), turned by the pod's angle phi
+/// about the vehicle axis with the pod's axis at r (cos phi, sin phi). The
+/// mass code composes the copies as any off-axis part (parallel axes).
+fn pod_copies(comp: &Component, set: &crate::case::vehicle::PodSetConfig) -> Vec<(Component, u32)> {
+    let r = set.radial_offset_m;
+    pod_angles_rad(set)
+        .into_iter()
+        .enumerate()
+        .map(|(i, phi)| {
+            let (s, c) = phi.sin_cos();
+            let mut copy = comp.clone();
+            if set.count > 1 {
+                copy.name = format!("{} (pod {})", comp.name, i + 1);
+            }
+            copy.offset_y_m = r * c + comp.offset_y_m * c - comp.offset_z_m * s;
+            copy.offset_z_m = r * s + comp.offset_y_m * s + comp.offset_z_m * c;
+            copy.roll_rad = comp.roll_rad + phi;
+            (copy, i as u32)
+        })
+        .collect()
 }
 
 /// Fills in the propellant masses and checks them against the motor section.

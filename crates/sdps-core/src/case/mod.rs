@@ -306,6 +306,9 @@ pub struct VehicleConfig {
     /// masses, propellant parts ...), stations in m aft of the nose tip.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub components: Vec<vehicle::ComponentConfig>,
+    /// Pod sets: bodies beside the main body, made of the components that name them in `pod`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pods: Vec<vehicle::PodSetConfig>,
     /// Extra or replaced materials for the components: name = density in kg/m^3.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub materials: std::collections::BTreeMap<String, f64>,

@@ -309,6 +309,12 @@ pub struct ComponentConfig {
     /// upper stage, which flies `[motor]` and `[recovery]` to the end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stage: Option<String>,
+    /// The pod set (`[[vehicle.pods]]` name) the component belongs to: it is
+    /// flown once in each of the set's pods. Its `position_m` is a station
+    /// along the vehicle axis as for any component; its offsets and roll are
+    /// in the pod (about the pod's axis).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pod: Option<String>,
     /// Sideways offset of the component's axis (starboard, down), m.
     #[serde(default)]
     pub offset_y_m: f64,
@@ -435,6 +441,29 @@ pub struct ComponentConfig {
     /// Rail buttons: height of the outer flange, m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flange_height_m: Option<f64>,
+}
+
+/// A pod set (`[[vehicle.pods]]`, OpenRocket's pod set and, for now, a
+/// parallel stage that does not separate): `count` identical pods evenly
+/// spaced in roll on a ring of `radial_offset_m` about the vehicle axis, the
+/// first at `angle_deg` from +y toward +z. A pod is made of the components
+/// that name the set in `pod` (nose, tubes, transitions, fins and inner
+/// components), each placed at its station along the vehicle axis as any
+/// component, and copied into every pod: pod `i` is the set's components
+/// turned by `angle_deg + 360 i / count` about the vehicle axis, with their
+/// axis at `radial_offset_m` from it.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PodSetConfig {
+    /// Unique name; components name it in `pod`, errors say `vehicle.pods.<name>.<field>`.
+    pub name: String,
+    /// Number of pods (at least 1).
+    pub count: u32,
+    /// Distance of each pod's axis from the vehicle axis, m.
+    pub radial_offset_m: f64,
+    /// Roll angle of the first pod from +y toward +z, deg.
+    #[serde(default)]
+    pub angle_deg: f64,
 }
 
 /// Surface finishes and their roughness heights (the values of OpenRocket's
