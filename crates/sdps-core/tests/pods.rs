@@ -326,9 +326,7 @@ fn bad_pod_keys_are_named() {
         "{MAIN}{pods}[[vehicle.pods]]\nname = \"side\"\ncount = 2\nradial_offset_m = -0.03\n"
     ));
     assert!(e.contains("vehicle.pods.side.radial_offset_m"), "{e}");
-    let e = error(&format!(
-        "{MAIN}{pods}[[vehicle.pods]]\nname = \"side\"\ncount = 2\nradial_offset_m = 0.03\n\
-         [[vehicle.pods]]\nname = \"empty\"\ncount = 2\nradial_offset_m = 0.03\n"
-    ));
-    assert!(e.contains("vehicle.pods.empty.name"), "{e}");
+    let twice = "[[vehicle.pods]]\nname = \"side\"\ncount = 2\nradial_offset_m = 0.03\n";
+    let e = error(&format!("{MAIN}{pods}{twice}{twice}"));
+    assert!(e.contains("vehicle.pods[1].name"), "{e}");
 }

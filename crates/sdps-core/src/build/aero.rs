@@ -426,11 +426,15 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
             )?;
             // Each pod set's pod, the same surfaces by component name.
             for set in &case.vehicle.pods {
+                let pod = parts.pod_vehicle(&set.name);
+                if pod.components.is_empty() {
+                    continue; // a set of another stage's body
+                }
                 pods.push(PodGeometry::from_vehicle(
                     &set.name,
                     set.count,
                     set.radial_offset_m,
-                    &parts.pod_vehicle(&set.name),
+                    &pod,
                     DEFAULT_ROUGHNESS_M,
                     &surface,
                 )?);

@@ -860,18 +860,8 @@ fn check_pod_sets(case: &Case) -> SdpsResult<()> {
         )?;
         crate::error::require_non_negative(&pod_key(&p.name, "radial_offset_m"), p.radial_offset_m)?;
         crate::error::require_finite(&pod_key(&p.name, "angle_deg"), p.angle_deg)?;
-        if !case
-            .vehicle
-            .components
-            .iter()
-            .any(|c| c.pod.as_deref() == Some(p.name.as_str()))
-        {
-            return Err(SdpsError::invalid(
-                pod_key(&p.name, "name"),
-                format!("{:?}", p.name),
-                "a pod set that some component names in its `pod` (this one is empty)",
-            ));
-        }
+        // A set without components is allowed: a staged flight's bodies keep
+        // the case's pod sets while each flies only its own stage's components.
     }
     Ok(())
 }

@@ -288,7 +288,9 @@ const FRONT_FACE_CALIBRES: f64 = 0.01;
 /// origin lies in the stack's stations, m.
 fn with_front_face(mut c: Case) -> SdpsResult<(Case, f64)> {
     use crate::case::vehicle::{ComponentConfig, ComponentShape};
-    let outer = |x: &&ComponentConfig| matches!(x.shape, ComponentShape::Tube | ComponentShape::Transition);
+    // A pod's tube is beside the body, never its front.
+    let outer =
+        |x: &&ComponentConfig| x.pod.is_none() && matches!(x.shape, ComponentShape::Tube | ComponentShape::Transition);
     let front = c
         .vehicle
         .components
