@@ -305,12 +305,22 @@ def test_ork_path_flies_directly_with_the_database_motor(design, tmp_path, monke
 def test_what_cannot_be_flown_is_named(design, tmp_path, monkeypatch):
     ork, eng = design
     monkeypatch.setenv("SDPS_MOTOR_DIR", str(motor_database(tmp_path, eng)))
+    # Pods are flown ([[vehicle.pods]]); a pod set inside a pod is not, and is named.
     pods = tmp_path / "pods.ork"
+    inner = ("<podset><name>Inner pods</name><axialoffset method=\"top\">0.0</axialoffset><subcomponents>"
+             "<bodytube><name>Inner tube</name><length>0.05</length><radius>0.005</radius>"
+             "<thickness>0.0005</thickness><material type=\"bulk\" density=\"680\">Cardboard</material>"
+             "</bodytube></subcomponents></podset>")
     pods.write_text(DESIGN.replace("<subcomponents>\n              <trapezoidfinset>",
                                    "<subcomponents>\n              <podset><name>Side pods</name>"
-                                   "<axialoffset method=\"top\">0.0</axialoffset></podset>\n"
+                                   "<axialoffset method=\"top\">0.0</axialoffset><subcomponents>"
+                                   "<bodytube><name>Pod tube</name><length>0.1</length><radius>0.01</radius>"
+                                   "<thickness>0.0005</thickness>"
+                                   "<material type=\"bulk\" density=\"680\">Cardboard</material>"
+                                   f"<subcomponents>{inner}</subcomponents></bodytube>"
+                                   "</subcomponents></podset>\n"
                                    "              <trapezoidfinset>", 1))
-    with pytest.warns(OrkImportWarning, match="Sustainer / Body / Side pods: pods are not flown"):
+    with pytest.warns(OrkImportWarning, match="Side pods / Pod tube / Inner pods: a pod set inside pod set"):
         sdps.load_case(pods)
 
 
@@ -337,11 +347,11 @@ def test_cli_import_and_run(design, tmp_path):
 
 # -- against OpenRocket's stored results ------------------------------------------------------------
 
-#: The single-stage designs whose launch mass sdps can express (the others have several stages, pods
-#: or a cluster, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
+#: The single-stage designs whose launch mass sdps can express (the others have several stages, motors
+#: in pods or a cluster, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
 MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "airstart-timing",
                    "base-drag-hack-short-wide", "chute-release", "clustered-motors", "dual-parachute-deployment",
-                   "simulation-extensions", "simulation-scripting", "tube-fin-rocket"]
+                   "pods-airframes-and-winglets", "simulation-extensions", "simulation-scripting", "tube-fin-rocket"]
 #: Notes that mean the imported vehicle is not the whole one OpenRocket weighed.
 NOT_THE_WHOLE_VEHICLE = ("stages:", "pods are not flown", "cluster configuration", "not flown by sdps yet",
                          "motors in the configuration", "no motor in the selected configuration")

@@ -95,6 +95,8 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
                 for c in body)
     length = max(c["position_m"] + c.get("length_m", 0.0) for c in body)
     case["vehicle"] = {"reference_diameter_m": ref_d, "length_m": length, "components": imported.components}
+    if imported.pods:
+        case["vehicle"]["pods"] = imported.pods
     if staged:
         from sdps.openrocket.stages import stage_name, staged_sections
 

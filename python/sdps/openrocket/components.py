@@ -20,7 +20,7 @@ import re
 from dataclasses import dataclass, field
 
 from sdps.openrocket.clusters import cluster_points
-from sdps.openrocket.tree import AUTO, STACKED, Placed, is_auto, radius
+from sdps.openrocket.tree import AUTO, POD_TAGS, STACKED, Placed, is_auto, radius
 from sdps.openrocket.xmlvalues import Auto, Filled, flag, material_density, number, required, text
 from sdps.openrocket.xmlvalues import count as xml_count
 
@@ -49,6 +49,8 @@ class Imported:
     cg_overrides: list = field(default_factory=list)
     #: Subtrees whose total mass OpenRocket overrides: (first, end index, mass, node).
     mass_overrides: list = field(default_factory=list)
+    #: The pod sets (``[[vehicle.pods]]``): OpenRocket's pod sets and parallel stages.
+    pods: list[dict] = field(default_factory=list)
 
 
 class _Names:
@@ -185,6 +187,9 @@ class Converter:
     def __init__(self) -> None:
         self.out = Imported()
         self.names = _Names()
+        self.pod_names = _Names()
+        #: The pod set the components being converted belong to (None: the main body).
+        self.pod: str | None = None
 
     def add(self, node: Placed, component: dict, note: str = "") -> None:
         points = _enclosing_cluster_points(node)
@@ -201,7 +206,9 @@ class Converter:
 
     def _add_one(self, node: Placed, component: dict, note: str = "") -> None:
         component = {"name": self.names(component.pop("name", node.name)), **component}
-        if node.tag in ("nosecone", "bodytube", "transition") and not note:
+        if self.pod is not None:
+            component["pod"] = self.pod
+        elif node.tag in ("nosecone", "bodytube", "transition") and not note:
             self.out.outer_body.append(component["name"])
         self.out.components.append(component)
         self.out.sources.append(node.path + (f" ({note})" if note else ""))
@@ -225,8 +232,12 @@ class Converter:
         else:
             handler(node, None if covers_children else override)
         own_end = len(self.out.components)
+        outer_pod = self.pod
+        if node.tag in POD_TAGS and node.children:
+            self.pod = self.out.pods[-1]["name"]
         for child in node.children:
             self.convert(child)
+        self.pod = outer_pod
         cd = number(node.element, "overridecd", None, node.path)
         if handler is not None and cd is not None and not isinstance(cd, Auto):
             # OpenRocket's override CD stands for the component's own drag; with "override
@@ -270,18 +281,45 @@ class Converter:
         else:
             comp["shape"] = "tangent_ogive"
             self.out.notes.append(f"{where}: nose shape {shape!r} flown as a tangent ogive")
-        if flag(el, "isflipped"):
-            self.out.notes.append(f"{where}: a flipped nose cone (a tail cone) is not flown by sdps; taken as a nose")
         t = number(el, "thickness", None, where)
         filled = flag(el, "filled") or isinstance(t, Filled) or (t is not None and not isinstance(t, Auto) and t >= r)
+        if flag(el, "isflipped"):
+            # A tail cone: its base forward, tip aft. sdps has no reversed nose shape: a conical transition
+            # from the base diameter to a point (the same boattail pressure drag law, normal force and base as
+            # OpenRocket's SymmetricComponentCalc takes from the end radii; the profile's volume and wetted
+            # area are the cone's).
+            comp = {"name": node.name, "shape": "transition", "position_m": node.x_m, "length_m": node.length_m,
+                    "fore_diameter_m": 2 * r, "aft_diameter_m": 0.0}
+            if shape != "conical":
+                # Its mass keeps the profile's: the cone weighs nothing and a point mass carries the reversed
+                # profile's mass, CG and inertia (integrated below).
+                self.out.notes.append(f"{where}: a flipped {shape} nose cone (a tail cone) flown as a conical "
+                                      "transition to a point (its mass, CG and inertia those of the "
+                                      f"{shape} profile)")
+                wall = None if filled or t is None or isinstance(t, Auto) else float(t)
+                fill = _fill(el, where, override)
+                point = _reversed_profile_mass(shape, param, node.length_m, r, wall, fill)
+                comp.update({"mass_kg": 0.0, **_finish(el)})
+                self.add(node, comp)
+                self.add(node, {"name": f"{node.name} mass", "shape": "point_mass",
+                                "position_m": node.x_m + node.length_m - point["from_tip_m"],
+                                "mass_kg": point["mass_kg"], "inertia_kg_m2": point["inertia_kg_m2"]},
+                         "mass of the flipped nose cone")
+                self._shoulder(node, "aft", node.x_m, override, forward=True)
+                return
         if not filled and t is not None and not isinstance(t, Auto):
             comp["wall_m"] = t
         comp.update(_fill(el, where, override))
         comp.update(_finish(el))
         self.add(node, comp)
-        self._shoulder(node, "aft", node.aft_m, override)
+        if flag(el, "isflipped"):
+            # A flipped cone's shoulder (its "aft" shoulder) points forward from its base.
+            self._shoulder(node, "aft", node.x_m, override, forward=True)
+        else:
+            self._shoulder(node, "aft", node.aft_m, override)
 
-    def _shoulder(self, node: Placed, side: str, station: float, override: float | None) -> None:
+    def _shoulder(self, node: Placed, side: str, station: float, override: float | None,
+                  forward: bool | None = None) -> None:
         el, where = node.element, node.path
         length = number(el, f"{side}shoulderlength", 0.0, where)
         r = number(el, f"{side}shoulderradius", 0.0, where)
@@ -296,7 +334,8 @@ class Converter:
             t = r
         if length <= _MIN_FEATURE_M or isinstance(t, Auto) or not t or t <= 0:
             return
-        x = station if side == "aft" else station - length
+        forward = side == "fore" if forward is None else forward
+        x = station - length if forward else station
         # A mass override of the component covers its shoulders (OpenRocket counts them as part of it).
         fill = {"mass_kg": 0.0} if override is not None else _fill(el, where, None)
         comp = {"name": f"{node.name} {side} shoulder", "shape": "tube", "position_m": x, "length_m": length,
@@ -325,11 +364,17 @@ class Converter:
             comp["wall_m"] = t
         else:
             comp["shape"] = "bulkhead"
+        if node.length_m <= 0 or r <= 0:
+            # A phantom tube (OpenRocket's zero-length or zero-radius body, e.g. a pod that only carries
+            # fins): no shape of its own; its children are placed on it.
+            self.out.notes.append(f"{where}: a phantom body tube (length {node.length_m:g} m, radius {r:g} m): "
+                                  "left out, its children kept")
+            return
         comp.update(_fill(el, where, override))
-        comp.update(_finish(el))
+        if comp["shape"] == "tube":
+            comp.update(_finish(el))  # a solid rod (sdps's bulkhead) takes no finish: the default roughness
         self.add(node, comp)
-        if el.find("motormount") is not None:
-            self.out.motor_mounts.append(node)
+        self._motor_mount(node)
 
     def _transition(self, node: Placed, override: float | None) -> None:
         el, where = node.element, node.path
@@ -389,8 +434,17 @@ class Converter:
             for i, (y, z) in enumerate(points):
                 self._add_one(node, {**share, "name": f"{comp['name']} {i + 1}", "offset_y_m": base_y + y,
                                      "offset_z_m": base_z + z})
-        if el.find("motormount") is not None:
+        self._motor_mount(node)
+
+    def _motor_mount(self, node: Placed) -> None:
+        """A motor mount of the main body; one in a pod is named in the notes (its motors are not flown)."""
+        if node.element.find("motormount") is None:
+            return
+        if self.pod is None:
             self.out.motor_mounts.append(node)
+        else:
+            self.out.notes.append(f"{node.path}: a motor mount in pod set {self.pod!r}: the motors of pods are "
+                                  "not flown by sdps yet (the pod's structure is)")
 
     _tubecoupler = _innertube
 
@@ -664,10 +718,108 @@ class Converter:
         pass
 
     def _podset(self, node: Placed, override: float | None) -> None:
-        self.out.notes.append(f"{node.path}: pods are not flown by sdps yet (left out with everything in them)")
-        node.children = []
+        """A pod set (and, for now, a parallel stage): ``[[vehicle.pods]]`` of ``instancecount`` pods on the
+        ring OpenRocket's radius method gives (``RadiusMethod``: ``free`` the offset from the parent's axis,
+        ``relative`` the offset plus the parent body tube's radius and the pod's own largest radius,
+        ``surface`` those two radii, ``coaxial`` on the axis), the first at ``angleoffset``."""
+        el, where = node.element, node.path
+        if self.pod is not None:
+            self.out.notes.append(f"{where}: a pod set inside pod set {self.pod!r} is not flown by sdps "
+                                  "(left out with everything in it)")
+            node.children = []
+            return
+        if not node.children:
+            return
+        count = xml_count(el, "instancecount", 1, where)
+        offset_el = el.find("radiusoffset")
+        method = (offset_el.get("method", "free") if offset_el is not None else "free").lower()
+        offset = float(number(el, "radiusoffset", 0.0, where) or 0.0)
+        parent_r = (_outer_radius(node.parent) or 0.0) if node.parent is not None and node.parent.tag == "bodytube" \
+            else 0.0
+        own_r = max([_pod_child_radius(c) for c in node.children] + [0.0])
+        radius_m = {"free": offset, "relative": offset + parent_r + own_r, "surface": parent_r + own_r,
+                    "coaxial": 0.0}.get(method)
+        if radius_m is None:
+            from sdps.errors import FileFormatError
+
+            raise FileFormatError(f"{where}: radius method {method!r}; expected free, relative, surface or coaxial")
+        angle = float(number(el, "angleoffset", 0.0, where) or 0.0)
+        self.out.pods.append({"name": self.pod_names(node.name), "count": max(count, 1),
+                              "radial_offset_m": max(radius_m, 0.0), "angle_deg": angle})
+        if node.tag == "parallelstage":
+            self.out.notes.append(f"{where}: a parallel stage flown as a pod set {self.out.pods[-1]['name']!r} "
+                                  "that stays on the vehicle: it does not separate yet")
 
     _parallelstage = _podset
+
+
+def _profile_radius(shape: str, param: float | None, xi: float, radius_m: float) -> float:
+    """OpenRocket's nose profiles (``Transition.Shape``) at xi = x/L from the tip: conical R xi, ellipsoid
+    R sqrt(xi (2 - xi)), tangent ogive, power series R xi^n, parabolic series R (2 xi - K xi^2)/(2 - K), Haack
+    series R/sqrt(pi) sqrt(theta - sin(2 theta)/2 + C sin^3 theta) with theta = acos(1 - 2 xi)."""
+    big_r = radius_m
+    if shape == "conical":
+        return big_r * xi
+    if shape == "ellipsoid":
+        return big_r * math.sqrt(max(xi * (2 - xi), 0.0))
+    if shape == "power":
+        return big_r * xi ** (0.5 if param is None else param)
+    if shape == "parabolic":
+        k = 1.0 if param is None else param
+        return big_r * (2 * xi - k * xi * xi) / (2 - k)
+    if shape == "haack":
+        c = 0.0 if param is None else param
+        theta = math.acos(1 - 2 * xi)
+        return big_r / math.sqrt(math.pi) * math.sqrt(max(theta - math.sin(2 * theta) / 2
+                                                          + c * math.sin(theta) ** 3, 0.0))
+    return xi  # ogive: the caller scales (see _reversed_profile_mass)
+
+
+def _reversed_profile_mass(shape: str, param: float | None, length_m: float, radius_m: float,
+                           wall_m: float | None, fill: dict) -> dict:
+    """Mass, CG (from the tip) and inertia [Ixx, Iyy, Izz] about the CG of a nose profile of length L and
+    base radius R, solid or a shell of ``wall_m`` (midpoint rule on 2000 slices: the solid's volume
+    pi r^2 dx, the shell's 2 pi r t ds; slices as discs and rings, their own pitch inertia included). ``fill``:
+    ``density_kg_m3`` or an override ``mass_kg`` that keeps the distribution."""
+    n, big_l = 2000, length_m
+    rho_l = (radius_m ** 2 + big_l ** 2) / (2 * radius_m)
+
+    def r_at(x: float) -> float:
+        if shape not in ("conical", "ellipsoid", "power", "parabolic", "haack"):
+            u = big_l - x  # tangent ogive
+            return max(math.sqrt(max(rho_l * rho_l - u * u, 0.0)) - (rho_l - radius_m), 0.0)
+        return _profile_radius(shape, param, x / big_l, radius_m)
+
+    dx = big_l / n
+    slices = []
+    for i in range(n):
+        x = (i + 0.5) * dx
+        r = r_at(x)
+        if wall_m is None:
+            dm = math.pi * r * r * dx
+            own_x, own_y = 0.5 * r * r * dm, (r * r / 4 + dx * dx / 12) * dm
+        else:
+            dr = r_at(min(x + 0.5 * dx, big_l)) - r_at(max(x - 0.5 * dx, 0.0))
+            dm = 2 * math.pi * r * wall_m * math.hypot(dx, dr)
+            own_x, own_y = r * r * dm, (r * r / 2 + dx * dx / 12) * dm
+        slices.append((x, dm, own_x, own_y))
+    volume = sum(s[1] for s in slices)
+    scale = fill["mass_kg"] / volume if "mass_kg" in fill else fill.get("density_kg_m3", 0.0)
+    mass = scale * volume
+    xc = sum(s[0] * s[1] for s in slices) / volume
+    ixx = scale * sum(s[2] for s in slices)
+    iyy = scale * sum(s[3] + s[1] * (s[0] - xc) ** 2 for s in slices)
+    return {"mass_kg": mass, "from_tip_m": xc, "inertia_kg_m2": [ixx, iyy, iyy]}
+
+
+def _pod_child_radius(node: Placed) -> float:
+    """A pod child's largest outer radius (OpenRocket's ``ComponentAssembly.getBoundingRadius``: body tubes,
+    and transitions and nose cones by their larger end)."""
+    if node.tag == "bodytube":
+        return _outer_radius(node) or 0.0
+    if node.tag in ("nosecone", "transition"):
+        return max(_end_radius(node, "fore") or 0.0, _end_radius(node, "aft") or 0.0)
+    return 0.0
 
 
 #: OpenRocket's tab position references (``<tabposition relativeto=...>``, legacy and current names).

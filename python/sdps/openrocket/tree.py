@@ -20,6 +20,8 @@ from sdps.openrocket.xmlvalues import AUTO, Auto, number
 
 #: Components that stack along the rocket in a stage (default position: after the previous one).
 STACKED = {"nosecone", "bodytube", "transition"}
+#: The assemblies beside the body: pod sets and parallel stages (boosters).
+POD_TAGS = {"parallelstage", "podset", "boosterset"}
 #: Every component element the importer knows (others are reported, never dropped silently).
 KNOWN = STACKED | {
     "stage", "parallelstage", "podset", "boosterset",
@@ -63,8 +65,17 @@ class Placed:
 
 def _axial_length(el: ET.Element, tag: str, where: str) -> float:
     """The axial extent OpenRocket positions a component by."""
-    if tag in ("stage", "parallelstage", "podset", "boosterset"):
+    if tag == "stage":
         return 0.0  # set from the children
+    if tag in POD_TAGS:
+        # OpenRocket's length of a pod set or parallel stage (ComponentAssembly.updateBounds): the sum of
+        # the lengths of its children stacked "after" one another; it is placed by that length.
+        subs = el.find("subcomponents")
+        total = 0.0
+        for child in subs if subs is not None else []:
+            if child.tag in STACKED and _offset(child, True)[0] == "after":
+                total += _axial_length(child, child.tag, where)
+        return total
     if tag in ("trapezoidfinset", "ellipticalfinset"):
         v = number(el, "rootchord", 0.0, where)
         return 0.0 if isinstance(v, Auto) else v
@@ -154,9 +165,6 @@ def _children(node: Placed, el: ET.Element, stage: int) -> None:
         node.children.append(placed)
         if child.tag in KNOWN:
             _children(placed, child, stage)
-            if child.tag in ("podset", "parallelstage", "boosterset"):
-                ends = [c.aft_m for c in placed.children]
-                placed.length_m = (max(ends) - x) if ends else 0.0
         if stacked or node.tag == "stage":
             previous_aft = placed.aft_m
 
