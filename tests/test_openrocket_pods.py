@@ -1,0 +1,138 @@
+"""OpenRocket's pod designs imported with their pods ([[vehicle.pods]]) and flown, against the values
+OpenRocket stored in them (../shared/validation/openrocket, read at run time: the designs are GPL).
+
+pods-airframes-and-winglets flies two wing pods and a horizontal-stabiliser pod; parallel-booster-staging's
+boosters are a pod set that stays on (they do not separate yet); pods-powered-with-recovery-deployment's
+pods ride its booster stage. The motors of pods are not flown yet: the flights whose configuration lights
+them are shown to fall short by the missing impulse.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import math
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sdps
+from sdps.openrocket import import_ork
+from sdps.openrocket.document import read_document
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = ROOT.parent / "shared" / "validation" / "openrocket"
+pytestmark = pytest.mark.skipif(not SHARED.exists(), reason="../shared/validation/openrocket is absent")
+WINGLETS = "pods-airframes-and-winglets"
+
+
+def script(name: str, file: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / file)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses resolve their module by name
+    spec.loader.exec_module(module)
+    return module
+
+
+def quiet_import(design: str, simulation: int | None = None):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return import_ork(SHARED / "ork" / f"{design}.ork", simulation=simulation)
+
+
+def without_pods(case: dict) -> dict:
+    out = copy.deepcopy(case)
+    out["vehicle"]["components"] = [c for c in out["vehicle"]["components"] if "pod" not in c]
+    out["vehicle"].pop("pods", None)
+    return out
+
+
+def test_pod_sets_sit_on_openrockets_ring():
+    # The ring radius by OpenRocket's RadiusMethod "relative": the pod set's radius offset plus the
+    # parent body tube's outer radius plus the pod's largest body radius (its ComponentAssembly
+    # bounding radius), from the values in the design; the pod's first component at the pod set's
+    # place: "bottom" -0.0127 m from the airframe's aft end, the set as long as its stacked children.
+    imported = quiet_import(WINGLETS)
+    root = read_document(SHARED / "ork" / f"{WINGLETS}.ork")
+    sets = {p.findtext("name"): p for p in root.iter("podset")}
+    airframe = next(b for b in root.iter("bodytube") if b.findtext("name") == "Airframe")
+    r_body = float(airframe.findtext("radius"))
+    wing = sets["Wing pods"]
+    r_pod = float(next(b for b in wing.iter("bodytube")).findtext("radius"))
+    pods = {p["name"]: p for p in imported.case["vehicle"]["pods"]}
+    assert pods["wing_pods"]["count"] == int(wing.findtext("instancecount")) == 2
+    assert pods["wing_pods"]["radial_offset_m"] == pytest.approx(
+        float(wing.findtext("radiusoffset")) + r_body + r_pod, abs=1e-12)
+    assert pods["wing_pods"]["angle_deg"] == pytest.approx(float(wing.findtext("angleoffset")))
+    # The stabiliser pod's body is a phantom tube (radius 0): the ring is the offset plus the body's radius.
+    assert pods["horizontal_stab_pod"]["radial_offset_m"] == pytest.approx(
+        float(sets["Horizontal stab pod"].findtext("radiusoffset")) + r_body, abs=1e-12)
+    nose = next(n for n in root.iter("nosecone") if n.findtext("name") == "Nose Cone")
+    aft = float(nose.findtext("length")) + float(airframe.findtext("length"))
+    stacked = sum(float(c.findtext("length")) for c in wing.find("subcomponents"))
+    comps = {c["name"]: c for c in imported.case["vehicle"]["components"]}
+    assert comps["pod_nose"]["pod"] == "wing_pods"
+    assert comps["pod_nose"]["position_m"] == pytest.approx(aft - stacked + float(wing.findtext("axialoffset")),
+                                                            abs=1e-12)
+    assert comps["horizontal_stabilizer"]["pod"] == "horizontal_stab_pod"
+    assert not any("pods are not flown" in n for n in imported.notes)
+
+
+def test_winglets_drag_and_cp_against_openrockets_stored_steps():
+    # OpenRocket's total CD and CP of every stored step in free flight at small incidence (5
+    # simulations, 638 steps, Mach 0.1-0.34), beside the estimate of the imported design at each
+    # step's Mach number (scripts/openrocket_aero_comparison.py). With the pods the CD is OpenRocket's
+    # to 0.0003 % on average and 0.16 % at worst (1 % asserted, in every Mach bin): the pods' friction,
+    # noses, tail cones and the stabiliser fins are a fifth of the drag, and without them the CD is
+    # 19.9 % low (more than 10 % asserted). The CP: the pods move it 4.1 mm aft, to 0.24 calibres
+    # forward of OpenRocket's on average (0.3 asserted). What is left is likely the many one- and
+    # two-fin sets of this design (vertical and ventral fins, wings, the stabiliser pair): OpenRocket
+    # takes their normal force at the flow's actual roll angle, the estimate averages it over roll.
+    aero = script("oraero", "openrocket_aero_comparison.py")
+    rows, imported, info = aero.compare(WINGLETS, None, None, [1, 2, 3, 4, 5])
+    summary = aero.summary(rows, info["reference_length_m"])
+    assert abs(summary["cd_mean_pct"]) < 1.0 and summary["cd_max_abs_pct"] < 1.0, summary
+    bins = aero.binned(rows)
+    assert (bins["cd_dev_pct"].abs() < 1.0).all(), bins
+    assert abs(summary["cp_mean_cal"]) < 0.3, summary
+    bare = without_pods(imported.case)
+    bare["aerodynamics"] = {"estimate_altitude_m": info["altitude_m"]}
+    p = sdps.aero.estimate(bare).points
+    cd_bare = np.interp(rows["Mach number"], p["mach"], p["cd_power_off"])
+    assert float((cd_bare / rows["Drag coefficient"] - 1).mean()) < -0.10
+    cp_bare = np.interp(rows["Mach number"], p["mach"], p["cp_station_m"])
+    cp_or = rows["CP location"].to_numpy()
+    assert abs(np.mean(rows["cp_ours"] - cp_or)) < abs(np.mean(cp_bare - cp_or))
+
+
+def test_pod_designs_apogee_against_openrockets_stored_results():
+    flights = script("orflights", "openrocket_flights.py")
+
+    def apogee(design: str, i: int) -> tuple[float, float, list]:
+        row = flights.fly(design, i)
+        assert not row.error, (design, i, row.error)
+        return row.sdps["maxaltitude"], row.openrocket["maxaltitude"], row.notes
+
+    # pods-airframes-and-winglets, every stored simulation (A8 to D16): within 0.31 % of OpenRocket's
+    # apogee (1 % asserted: OpenRocket's unseeded 10 % turbulence alone moves it about 1 % at most).
+    for i in range(1, 6):
+        ours, theirs, _ = apogee(WINGLETS, i)
+        assert ours == pytest.approx(theirs, rel=0.01), (i, ours, theirs)
+    # parallel-booster-staging: simulation 2 lights the sustainer's I115W only, so the boosters are
+    # carried as OpenRocket carries them (never separated: OpenRocket separates them with their
+    # burnt-out E12s only in simulation 1): +0.04 % (1 % asserted). Simulation 1 also lights two E12s in
+    # the boosters, which sdps does not fly yet (named in the notes): 24 % short of OpenRocket's apogee.
+    ours, theirs, _ = apogee("parallel-booster-staging", 2)
+    assert ours == pytest.approx(theirs, rel=0.01)
+    ours, theirs, notes = apogee("parallel-booster-staging", 1)
+    assert ours < 0.85 * theirs and any("motors of pods are not flown" in n for n in notes)
+    # pods-powered-with-recovery-deployment, "Unpowered Pods": the two-stage flight with its pods on the
+    # booster stage and no motor in them: the sustainer's apogee 1.8 % below OpenRocket's (3 %
+    # asserted: the staged flights' differences of tests/test_openrocket_staged.py, at a booster
+    # separation by the ejection of a B6).
+    ours, theirs, _ = apogee("pods-powered-with-recovery-deployment", 2)
+    assert ours == pytest.approx(theirs, rel=0.03)
+    assert math.isfinite(ours)
