@@ -8,8 +8,8 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 use sdps_core::aero::estimate::skin_friction;
-use sdps_core::build::estimated_aerodynamics;
 use sdps_core::build::parts::vehicle_parts;
+use sdps_core::build::{estimated_aerodynamics, flown_aerodynamics};
 use sdps_core::case::Case;
 use sdps_core::env::StandardAtmosphere;
 use sdps_core::vehicle::MassProperties;
@@ -329,4 +329,19 @@ fn bad_pod_keys_are_named() {
     let twice = "[[vehicle.pods]]\nname = \"side\"\ncount = 2\nradial_offset_m = 0.03\n";
     let e = error(&format!("{MAIN}{pods}{twice}{twice}"));
     assert!(e.contains("vehicle.pods[1].name"), "{e}");
+}
+
+/// A single pod off the axis is flown with its forces on the axis (as
+/// OpenRocket), and the flight's summary says so; a ring of three is not named.
+#[test]
+fn a_single_off_axis_pod_is_named_in_the_assumptions() {
+    let named = |count: u32| {
+        flown_aerodynamics(&with_pods(count, 0.035, 0.0))
+            .unwrap()
+            .assumptions
+            .iter()
+            .any(|a| a.starts_with("vehicle.pods.side: one pod"))
+    };
+    assert!(named(1));
+    assert!(!named(3));
 }

@@ -368,11 +368,33 @@ fn undamped_axes(case: &Case, model: Option<&TableAero>) -> Vec<String> {
 }
 
 /// The defaults an estimate from the components assumes: the roughness of
-/// the outer components that give no finish.
+/// the outer components that give no finish, and a single off-axis pod's
+/// forces taken on the axis.
 fn estimate_assumptions(case: &Case) -> Vec<String> {
     if case.aerodynamics.geometry.is_some() {
         return Vec::new();
     }
+    // A single pod off the axis: its normal force acts at its station on the axis (as
+    // OpenRocket moves every instance's CP onto the axis); the moment of its offset is left out.
+    let mut out: Vec<String> = case
+        .vehicle
+        .pods
+        .iter()
+        .filter(|p| p.count == 1 && p.radial_offset_m > 0.0)
+        .filter(|p| {
+            case.vehicle
+                .components
+                .iter()
+                .any(|c| c.pod.as_deref() == Some(p.name.as_str()))
+        })
+        .map(|p| {
+            format!(
+                "vehicle.pods.{}: one pod {} m off the axis: its normal and drag forces are taken on the axis \
+                 (no roll or yaw moment from its offset, as in OpenRocket)",
+                p.name, p.radial_offset_m
+            )
+        })
+        .collect();
     // Rail buttons take no finish (no skin friction, as in OpenRocket).
     let outer = |c: &&crate::case::vehicle::ComponentConfig| {
         c.shape.is_outer() && c.shape != crate::case::vehicle::ComponentShape::RailButton
@@ -385,14 +407,14 @@ fn estimate_assumptions(case: &Case) -> Vec<String> {
         .filter(|c| c.surface_roughness_m().is_none())
         .map(|c| c.name.as_str())
         .collect();
-    if unfinished.is_empty() {
-        return Vec::new();
+    if !unfinished.is_empty() {
+        out.push(format!(
+            "vehicle.components ({}): finish regular paint, {:.0} um roughness",
+            unfinished.join(", "),
+            DEFAULT_ROUGHNESS_M * 1e6
+        ));
     }
-    vec![format!(
-        "vehicle.components ({}): finish regular paint, {:.0} um roughness",
-        unfinished.join(", "),
-        DEFAULT_ROUGHNESS_M * 1e6
-    )]
+    out
 }
 
 /// Roughness of a painted surface, m (OpenRocket's "regular paint").
