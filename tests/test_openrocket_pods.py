@@ -136,3 +136,31 @@ def test_pod_designs_apogee_against_openrockets_stored_results():
     ours, theirs, _ = apogee("pods-powered-with-recovery-deployment", 2)
     assert ours == pytest.approx(theirs, rel=0.03)
     assert math.isfinite(ours)
+
+
+def test_a_flipped_nose_cone_weighs_as_its_reversed_profile():
+    # The tail cone's point mass against the closed forms of a solid half ellipsoid of revolution
+    # (semi-axis L along the axis, base radius R): m = rho 2/3 pi R^2 L, CG 3/8 L from the base
+    # (5/8 L from the tip), Ixx = 2/5 m R^2, Iyy about the base centre m (R^2 + L^2)/5 moved to the
+    # CG; and of a solid cone: m = rho pi R^2 L/3, CG 3/4 L from the tip, Ixx = 3/10 m R^2,
+    # Iyy = 3/80 m (4 R^2 + L^2). 1e-5: the midpoint rule on 2000 slices (the ellipsoid's square-root
+    # end converges as n^-1.5).
+    from sdps.openrocket.components import _reversed_profile_mass
+
+    rho, big_l, big_r = 112.0, 0.0127, 0.0068707
+    e = _reversed_profile_mass("ellipsoid", None, big_l, big_r, None, {"density_kg_m3": rho})
+    m = rho * 2 / 3 * math.pi * big_r ** 2 * big_l
+    assert e["mass_kg"] == pytest.approx(m, rel=1e-5)
+    assert e["from_tip_m"] == pytest.approx(5 / 8 * big_l, rel=1e-5)
+    assert e["inertia_kg_m2"][0] == pytest.approx(0.4 * m * big_r ** 2, rel=1e-5)
+    assert e["inertia_kg_m2"][1] == pytest.approx(m * (big_r ** 2 + big_l ** 2) / 5 - m * (3 / 8 * big_l) ** 2,
+                                                  rel=1e-5)
+    c = _reversed_profile_mass("conical", None, big_l, big_r, None, {"density_kg_m3": rho})
+    m = rho * math.pi * big_r ** 2 * big_l / 3
+    assert c["mass_kg"] == pytest.approx(m, rel=1e-5)
+    assert c["from_tip_m"] == pytest.approx(0.75 * big_l, rel=1e-5)
+    assert c["inertia_kg_m2"][0] == pytest.approx(0.3 * m * big_r ** 2, rel=1e-5)
+    assert c["inertia_kg_m2"][1] == pytest.approx(3 / 80 * m * (4 * big_r ** 2 + big_l ** 2), rel=1e-5)
+    # An override mass keeps the distribution.
+    o = _reversed_profile_mass("ellipsoid", None, big_l, big_r, None, {"mass_kg": 0.001})
+    assert o["mass_kg"] == pytest.approx(0.001, rel=1e-12) and o["from_tip_m"] == pytest.approx(e["from_tip_m"])
