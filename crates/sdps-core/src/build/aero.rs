@@ -22,8 +22,8 @@
 
 use super::parts::vehicle_parts;
 use crate::aero::{
-    estimate_table, AeroTable, Coef, CoefficientScale, ComponentSurface, DragOverride, Estimate, EstimateGrid,
-    Reference, TableAero,
+    estimate_table_with_pods, AeroTable, Coef, CoefficientScale, ComponentSurface, DragOverride, Estimate,
+    EstimateGrid, PodGeometry, Reference, TableAero,
 };
 use crate::case::derived::{reference_area_m2, reference_lengths_m};
 use crate::case::{AeroConfig, Case};
@@ -368,11 +368,33 @@ fn undamped_axes(case: &Case, model: Option<&TableAero>) -> Vec<String> {
 }
 
 /// The defaults an estimate from the components assumes: the roughness of
-/// the outer components that give no finish.
+/// the outer components that give no finish, and a single off-axis pod's
+/// forces taken on the axis.
 fn estimate_assumptions(case: &Case) -> Vec<String> {
     if case.aerodynamics.geometry.is_some() {
         return Vec::new();
     }
+    // A single pod off the axis: its normal force acts at its station on the axis (as
+    // OpenRocket moves every instance's CP onto the axis); the moment of its offset is left out.
+    let mut out: Vec<String> = case
+        .vehicle
+        .pods
+        .iter()
+        .filter(|p| p.count == 1 && p.radial_offset_m > 0.0)
+        .filter(|p| {
+            case.vehicle
+                .components
+                .iter()
+                .any(|c| c.pod.as_deref() == Some(p.name.as_str()))
+        })
+        .map(|p| {
+            format!(
+                "vehicle.pods.{}: one pod {} m off the axis: its normal and drag forces are taken on the axis \
+                 (no roll or yaw moment from its offset, as in OpenRocket)",
+                p.name, p.radial_offset_m
+            )
+        })
+        .collect();
     // Rail buttons take no finish (no skin friction, as in OpenRocket).
     let outer = |c: &&crate::case::vehicle::ComponentConfig| {
         c.shape.is_outer() && c.shape != crate::case::vehicle::ComponentShape::RailButton
@@ -385,14 +407,14 @@ fn estimate_assumptions(case: &Case) -> Vec<String> {
         .filter(|c| c.surface_roughness_m().is_none())
         .map(|c| c.name.as_str())
         .collect();
-    if unfinished.is_empty() {
-        return Vec::new();
+    if !unfinished.is_empty() {
+        out.push(format!(
+            "vehicle.components ({}): finish regular paint, {:.0} um roughness",
+            unfinished.join(", "),
+            DEFAULT_ROUGHNESS_M * 1e6
+        ));
     }
-    vec![format!(
-        "vehicle.components ({}): finish regular paint, {:.0} um roughness",
-        unfinished.join(", "),
-        DEFAULT_ROUGHNESS_M * 1e6
-    )]
+    out
 }
 
 /// Roughness of a painted surface, m (OpenRocket's "regular paint").
@@ -402,6 +424,7 @@ pub const DEFAULT_ROUGHNESS_M: f64 = 60e-6;
 /// the damping about the dry vehicle's CG.
 pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
     let from_components;
+    let mut pods = Vec::new();
     let geometry = match (&case.aerodynamics.geometry, vehicle_parts(case)?) {
         (Some(g), _) => g,
         (None, Some(parts)) => {
@@ -418,11 +441,26 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
                 }
             };
             from_components = crate::aero::AeroGeometry::from_vehicle(
-                &parts.fixed_vehicle(),
+                &parts.main_body_vehicle(),
                 DEFAULT_ROUGHNESS_M,
                 case.motor.nozzle.as_ref().map_or(0.0, |n| n.exit_diameter_m),
                 &surface,
             )?;
+            // Each pod set's pod, the same surfaces by component name.
+            for set in &case.vehicle.pods {
+                let pod = parts.pod_vehicle(&set.name);
+                if pod.components.is_empty() {
+                    continue; // a set of another stage's body
+                }
+                pods.push(PodGeometry::from_vehicle(
+                    &set.name,
+                    set.count,
+                    set.radial_offset_m,
+                    &pod,
+                    DEFAULT_ROUGHNESS_M,
+                    &surface,
+                )?);
+            }
             &from_components
         }
         (None, None) => {
@@ -440,7 +478,7 @@ pub fn estimated_aerodynamics(case: &Case) -> SdpsResult<Estimate> {
         altitude_m: case.aerodynamics.estimate_altitude_m,
         ..EstimateGrid::default()
     };
-    estimate_table(geometry, &reference, &grid)
+    estimate_table_with_pods(geometry, &pods, &reference, &grid)
 }
 
 /// Centre of mass of the empty vehicle, m aft of the nose tip.

@@ -14,6 +14,10 @@ use crate::case::{bounds, Case, MotorKind};
 use crate::env::{LaunchDayOffsets, StandardAtmosphere};
 use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::n2o;
+mod pods;
+use pods::{check_pod_sets, pod_copies, pod_set};
+pub use pods::{pod_angles_rad, pod_key, PodCopy};
+
 use crate::vehicle::{
     Axis, Component, Cylinder, Fill, FinPlanform, FlatPlate, Frustum, FuelGrain, HemisphericalShell, InertiaComponents,
     LaunchLug, MassModel, MassProperties, Materials, NoseCone, NoseProfile, OxidizerTank, PlanarFinSet, PointMass,
@@ -40,9 +44,12 @@ pub enum PartKind {
 /// One component, converted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Part {
+    /// The component's name; a pod's copy is "<name> (pod <i>)", i from 1.
     pub name: String,
     pub shape: ComponentShape,
     pub kind: PartKind,
+    /// The pod a copy belongs to; None on the main body.
+    pub pod: Option<PodCopy>,
 }
 
 /// The vehicle's components in case order, converted and checked, and the
@@ -106,6 +113,7 @@ impl VehicleParts {
         let mut guides: Vec<RailGuide> = self
             .parts
             .iter()
+            .filter(|p| p.pod.is_none()) // a pod's guides do not ride the vehicle's rail
             .filter_map(|p| match &p.kind {
                 PartKind::Fixed(c) => match &c.shape {
                     Shape::LaunchLug(l) => Some(RailGuide {
@@ -129,6 +137,41 @@ impl VehicleParts {
             .collect();
         guides.sort_by(|a, b| a.fore_station_m.total_cmp(&b.fore_station_m));
         guides
+    }
+
+    /// The rigid parts of the main body (no pod), as a [`Vehicle`]: the outer
+    /// shape the aerodynamics estimate takes for the main body.
+    pub fn main_body_vehicle(&self) -> Vehicle {
+        Vehicle::from_components(
+            self.parts
+                .iter()
+                .filter(|p| p.pod.is_none())
+                .filter_map(|p| match &p.kind {
+                    PartKind::Fixed(c) => Some(c.clone()),
+                    _ => None,
+                })
+                .collect(),
+        )
+    }
+
+    /// One pod of the set `set` on the vehicle axis, under its components'
+    /// own names: the outer shape of the pod the aerodynamics estimate takes
+    /// (every pod of a set is the same body; the estimate sums them).
+    pub fn pod_vehicle(&self, set: &str) -> Vehicle {
+        Vehicle::from_components(
+            self.parts
+                .iter()
+                .filter_map(|p| match (&p.kind, &p.pod) {
+                    (PartKind::Fixed(c), Some(pod)) if pod.set == set && pod.index == 0 => {
+                        let mut on_axis = c.clone();
+                        on_axis.name = pod.component.clone();
+                        (on_axis.offset_y_m, on_axis.offset_z_m, on_axis.roll_rad) = (0.0, 0.0, 0.0);
+                        Some(on_axis)
+                    }
+                    _ => None,
+                })
+                .collect(),
+        )
     }
 
     /// The furthest aft station any component reaches, m.
@@ -681,6 +724,7 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
         return Ok(None);
     }
     let materials = materials(&v.materials)?;
+    check_pod_sets(case)?;
     let mut names = HashSet::new();
     let mut parts = Vec::with_capacity(v.components.len());
     for (i, c) in v.components.iter().enumerate() {
@@ -733,6 +777,27 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             materials: &materials,
         };
         let kind = convert(&r, case)?;
+        if let Some(pod) = &c.pod {
+            let set = pod_set(case, c, pod)?;
+            let PartKind::Fixed(comp) = kind else {
+                return Err(SdpsError::invalid(
+                    component_key(&c.name, "pod"),
+                    format!("{pod:?}"),
+                    "no pod for a fuel_grain or oxidizer_tank (the motor's propellant flies in the main body)",
+                ));
+            };
+            parts.extend(pod_copies(&comp, set).into_iter().map(|copy| Part {
+                name: copy.0.name.clone(),
+                shape: c.shape,
+                kind: PartKind::Fixed(copy.0),
+                pod: Some(PodCopy {
+                    set: pod.clone(),
+                    index: copy.1,
+                    component: c.name.clone(),
+                }),
+            }));
+            continue;
+        }
         let dup = match kind {
             PartKind::Grain { .. } => parts.iter().any(|p: &Part| matches!(p.kind, PartKind::Grain { .. })),
             PartKind::Tank { .. } => parts.iter().any(|p: &Part| matches!(p.kind, PartKind::Tank { .. })),
@@ -749,6 +814,7 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             name: c.name.clone(),
             shape: c.shape,
             kind,
+            pod: None,
         });
     }
     let mut out = VehicleParts {
