@@ -1,12 +1,12 @@
 """OpenRocket's staged example designs imported with their stages and flown: the sustainer's and each
 dropped stage's apogee against the branches OpenRocket stored inside the design (its 24.12 results).
 
-Bars: the issue's 3 % for two-stage-high-power-rocket's sustainer and booster and for
-three-stage-low-power-rocket's middle stage at 4 % (OpenRocket flew with 10 % turbulence from an unsaved seed,
-about 1 % of apogee). three-stage-low-power-rocket's sustainer (-1.3, -1.6, -3.6 %) is held at 4 % and its
-bottom stage (13-15 % low: 22.8 / 26.7, 21.0 / 24.5, 55.2 / 63.8 m) at 20 %: once dropped that stage is
-statically unstable (OpenRocket's stored margin -0.68 cal, sdps's -0.85 cal) and tumbles; sdps flies the
-tumble in 6-DOF, OpenRocket switches to its constant tumbling drag (CD 11.3) 0.4 s after the separation
+Bars: the issue's 3 % for two-stage-high-power-rocket's sustainer and booster (-0.8 / -2.9 %, +0.1 / +0.2 %) and
+for three-stage-low-power-rocket's sustainer (-0.7, -0.9, -1.4 %) and middle stage (+0.1, -1.3, -2.6 %); OpenRocket
+flew with 10 % turbulence from an unsaved seed, about 1 % of apogee. three-stage-low-power-rocket's bottom stage
+(13-17 % low: 22.1 / 26.7, 20.9 / 24.5, 55.4 / 63.8 m) is held at 20 %: once dropped that stage is statically
+unstable (OpenRocket's stored margin -0.68 cal, sdps's -0.85 cal) and tumbles; sdps flies the tumble in 6-DOF,
+OpenRocket switches to its constant tumbling drag (CD 11.3) 0.4 s after the separation
 (docs/validation/openrocket-import.md).
 """
 
@@ -58,7 +58,7 @@ def test_two_stage_high_power_rocket(simulation):
 def test_three_stage_low_power_rocket(simulation):
     imported, flight = fly("three-stage-low-power-rocket", simulation)
     stored = stored_apogees("three-stage-low-power-rocket", simulation)
-    assert flight.summary["apogee_agl_m"] == pytest.approx(stored[0][1], rel=0.04)
+    assert flight.summary["apogee_agl_m"] == pytest.approx(stored[0][1], rel=0.03)
     # The dropped stages, matched by their separation time (the bottom stage separates first).
     separated = {e["name"].removeprefix("separation_"): e["time_s"] for e in flight.events
                  if e["name"].startswith("separation_")}
@@ -67,6 +67,6 @@ def test_three_stage_low_power_rocket(simulation):
     assert len(ours) == len(theirs) == 2
     for k, ((t_ours, a_ours), (t_theirs, a_theirs)) in enumerate(zip(ours, theirs)):
         assert t_ours == pytest.approx(t_theirs, abs=0.01)
-        # The middle stage within 4 % (-0.5, -3.6 %). The bottom one (the first to separate) flies 13-15 % low in all
-        # three simulations, an open difference (docs/validation/openrocket-import.md): held at 20 %.
-        assert a_ours == pytest.approx(a_theirs, rel=0.20 if k == 0 else 0.04)
+        # The middle stage within 3 %. The bottom one (the first to separate) tumbles, unstable once dropped, and
+        # the two codes fly a tumble differently (docstring): held at 20 %.
+        assert a_ours == pytest.approx(a_theirs, rel=0.20 if k == 0 else 0.03)
