@@ -93,20 +93,36 @@ def file_times(path) -> np.ndarray:
     return GridFile(path).times()
 
 
+#: Profiles drawn from a statistical wind model (``ensemble = "statistical"``).
+STATISTICAL_MEMBERS = 256
+
+
 def ensemble_profiles(path, site, kind: str, time=None, month: int | None = None,
                       hour_utc: int | None = None) -> list[Profile]:
     """An ensemble of profiles for Monte Carlo: ``kind = "members"``, every
     ensemble member at `time`; ``kind = "times"``, every time of the file (of
-    `month`, at `hour_utc`, when given), e.g. all days of a month of a reanalysis."""
+    `month`, at `hour_utc`, when given), e.g. all days of a month of a reanalysis;
+    ``kind = "statistical"``, 256 profiles drawn from the joint normal model of the
+    winds of those times (:mod:`sdps.weather.wind_model`), seeded by the site and
+    the selection so the same case draws the same profiles."""
     from sdps.weather.grid import GridFile
 
+    if kind == "statistical":
+        import zlib
+
+        from sdps.weather.wind_model import draw_profiles, wind_model
+
+        observed = ensemble_profiles(path, site, "times", time=time, month=month, hour_utc=hour_utc)
+        seed = zlib.crc32(repr((_site(site), month, hour_utc, len(observed))).encode())
+        return draw_profiles(wind_model(observed), STATISTICAL_MEMBERS, seed)
     lat, lon = _site(site)
     grid = GridFile(path)
     if kind == "members":
         return [grid.profile(lat, lon, time, int(m)) for m in grid.members()]
     if kind != "times":
-        raise InputError(f"ensemble = {kind!r}: expected \"members\" or \"times\"", key="environment.weather.ensemble",
-                         value=kind, expected='"members" or "times"')
+        raise InputError(f"ensemble = {kind!r}: expected \"members\", \"times\" or \"statistical\"",
+                         key="environment.weather.ensemble", value=kind,
+                         expected='"members", "times" or "statistical"')
     times = grid.times()
     keep = np.ones(times.size, dtype=bool)
     if month is not None:
