@@ -347,11 +347,12 @@ def test_cli_import_and_run(design, tmp_path):
 
 # -- against OpenRocket's stored results ------------------------------------------------------------
 
-#: The single-stage designs whose launch mass sdps can express (the others have several stages, motors
-#: in pods or a cluster, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
-MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "airstart-timing",
-                   "base-drag-hack-short-wide", "chute-release", "clustered-motors", "dual-parachute-deployment",
-                   "pods-airframes-and-winglets", "simulation-extensions", "simulation-scripting", "tube-fin-rocket"]
+#: The designs whose launch mass sdps can express, a staged one as its stack at the launch (the other two
+#: carry motors in pods, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
+MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "airstart-timing", "arc-payload-rocket",
+                   "base-drag-hack-short-wide", "chute-release", "clustered-motors", "deployable-payload",
+                   "dual-parachute-deployment", "pods-airframes-and-winglets", "simulation-extensions", "simulation-scripting",
+                   "three-stage-low-power-rocket", "tube-fin-rocket", "two-stage-high-power-rocket"]
 #: Notes that mean the imported vehicle is not the whole one OpenRocket weighed.
 NOT_THE_WHOLE_VEHICLE = ("stages:", "pods are not flown", "cluster configuration", "not flown by sdps yet",
                          "motors in the configuration", "no motor in the selected configuration")
@@ -402,9 +403,8 @@ def test_every_other_design_says_why_it_is_not_compared():
         assert stored_launch_values(ork.stem), ork.stem
         imported = import_ork(ork)
         notes = imported.notes
-        # A staged design's budget is its upper stage's (its stack's launch mass is the first row of the
-        # flight, compared in tests/test_openrocket_staged.py).
-        partial = any(k in n for n in notes for k in NOT_THE_WHOLE_VEHICLE) or bool(imported.case.get("stages"))
+        # A staged design's budget is the stack at the launch, the motors above loaded and unlit.
+        partial = any(k in n for n in notes for k in NOT_THE_WHOLE_VEHICLE)
         assert partial == (ork.stem not in MASS_COMPARABLE), (ork.stem, notes)
 
 

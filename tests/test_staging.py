@@ -149,3 +149,19 @@ def test_the_flight_figures_draw_every_body(flight):
     line = next(line for line in altitude.get_lines() if line.get_label() == "booster (dropped)")
     assert max(line.get_ydata()) == pytest.approx(booster.summary["apogee_agl_m"] / 1e3, rel=1e-3)
     matplotlib.pyplot.close("all")
+
+
+def test_the_budget_of_a_staged_vehicle_is_the_stack_at_the_launch(flight):
+    # sdps vehicle / sdps.vehicle.budget of a staged case: every stage's components, the booster's motor
+    # and the sustainer's motor loaded and unlit: the mass and CG the staged flight starts with (its
+    # first history row, built by the staged setup rather than the report).
+    report = sdps.vehicle.budget(EXAMPLE)
+    first = flight.history.iloc[0]
+    assert report["ignition"]["mass_kg"] == pytest.approx(first["mass_kg"], rel=1e-12)
+    assert report["ignition"]["cg_station_m"] == pytest.approx(first["cg_station_m"], abs=1e-12)
+    names = [c["name"] for c in report["components"]]
+    assert any(n.startswith("motor of ") and "unlit" in n for n in names), names
+    # Its burnout is the booster's: the stack just before the separation, the sustainer still loaded.
+    sep = next(e for e in flight.events if e["name"] == "separation_booster")
+    at = flight.history.index[flight.history["time_s"] == sep["time_s"]][0]
+    assert report["burnout"]["mass_kg"] == pytest.approx(flight.history.loc[at, "mass_kg"], rel=1e-9)

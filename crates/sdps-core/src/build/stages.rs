@@ -389,11 +389,10 @@ fn loaded_motor(body: &Case) -> SdpsResult<MassProperties> {
     Ok(MassProperties::new(m, cg, inertia))
 }
 
-/// The flight setups of a staged case.
-pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
-    let cases = stage_cases(case)?;
-    let n = case.stages.len();
-    // The unlit motors each stack carries: those of the stages above and the upper stage's.
+/// Each body's loaded motors in the stack's stations: `[stage 0, stage 1, ..,
+/// upper]`; stack k carries those after k, unlit.
+pub fn loaded_motors_in_stack(cases: &StageCases) -> SdpsResult<Vec<MassProperties>> {
+    let n = cases.dropped.len();
     let mut unlit: Vec<MassProperties> = Vec::with_capacity(n + 1);
     for k in 0..n {
         // A dropped stage's stations start at its own fore end: back to the stack's.
@@ -402,6 +401,15 @@ pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
         unlit.push(MassProperties::new(m.mass_kg, m.cg_m + shift, m.inertia_cg_kg_m2));
     }
     unlit.push(loaded_motor(&cases.upper)?);
+    Ok(unlit)
+}
+
+/// The flight setups of a staged case.
+pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
+    let cases = stage_cases(case)?;
+    let n = case.stages.len();
+    // The unlit motors each stack carries: those of the stages above and the upper stage's.
+    let unlit = loaded_motors_in_stack(&cases)?;
     let mut phases = Vec::with_capacity(n + 1);
     for (k, stack) in cases.stack.iter().enumerate() {
         let mut mass = super::mass(stack)?;

@@ -414,18 +414,50 @@ fn propellant_items(mass: &VehicleMass, ignition: &PropulsionSample, propellant_
     }
 }
 
+/// A staged vehicle's budget: the stack at the launch, every stage's
+/// components with the first stage's motor, and the motors of the stages above
+/// riding loaded and unlit (as the staged flight carries them,
+/// [`build::stages::loaded_motors_in_stack`]).
+fn staged_vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
+    let cases = build::stages::stage_cases(case)?;
+    let stack = &cases.stack[0];
+    let mut report = vehicle_report(stack)?;
+    let unlit = build::stages::loaded_motors_in_stack(&cases)?;
+    let names = case
+        .stages
+        .iter()
+        .skip(1)
+        .map(|s| s.name.clone())
+        .chain([case.name.clone()]);
+    let mut carried = MassProperties::ZERO;
+    for (name, m) in names.zip(&unlit[1..]) {
+        if m.mass_kg > 0.0 {
+            let line = format!("motor of {name} (loaded, unlit)");
+            report.components.push(item(&line, "motor", m, m.mass_kg));
+            carried = carried + *m;
+        }
+    }
+    let mut mass = build::mass(stack)?;
+    mass.dry = mass.dry + carried;
+    let motor = build::motor(stack)?;
+    let sample = motor.as_ref().map(|m| m.ignition_sample()).unwrap_or_default();
+    let (cp, d_ref) = (report.cp_station_m, report.reference_diameter_m);
+    report.ignition = totals(&mass.mass_at(0.0, &[], &sample), cp, d_ref);
+    report.burnout = totals(&mass.mass_at(0.0, &[], &PropulsionSample::default()), cp, d_ref);
+    report.name = case.name.clone();
+    let stages: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
+    report.notes.push(format!(
+        "a staged vehicle: the stack at the launch ({} below the upper stage); \"burnout\" is the first \
+         stage's, with the motors above still loaded",
+        stages.join(", ")
+    ));
+    Ok(report)
+}
+
 /// The budget, totals and outline of a case's vehicle.
 pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
     if !case.stages.is_empty() {
-        // The upper stage alone (the stack's budget is the stages' together).
-        let cases = build::stages::stage_cases(case)?;
-        let mut report = vehicle_report(&cases.upper)?;
-        let names: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
-        report.notes.push(format!(
-            "a staged vehicle: the budget is the upper stage's alone, without the stages below ({})",
-            names.join(", ")
-        ));
-        return Ok(report);
+        return staged_vehicle_report(case);
     }
     let d_ref = case
         .vehicle
