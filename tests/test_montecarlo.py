@@ -289,9 +289,12 @@ def test_killed_run_resumes_to_the_uninterrupted_table(sphere_mc, tmp_path):
 
 def test_interrupt_keeps_finished_chunks(sphere_mc, tmp_path):
     out = tmp_path / "int"
+    # The child gets the default SIGINT disposition: a test worker process (pytest-xdist) may ignore
+    # SIGINT, and an ignored signal stays ignored across exec (Python then installs no handler).
     proc = subprocess.Popen(SDPS + ["montecarlo", str(sphere_mc), "-n", "3000", "--chunk-size", "50",
                                     "--threads", "1", "-o", str(out), "--no-progress"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 60
     while time.time() < deadline and len(list((out / "chunks").glob("*.parquet"))) < 2:
         time.sleep(0.01)
