@@ -238,7 +238,7 @@ def _mount_entries(mount: Placed | None, m: ET.Element | None, motor_file: str |
         if radius_m > 0:
             e.update(count=count, radial_offset_m=radius_m, angle_deg=angle_deg)
         if i > 0:
-            e = {k: v for k, v in e.items() if k in _MOTOR_KEYS}
+            # Its own entry of [[motors]] (motor_section keeps only the motor keys).
             e["_mount_name"] = f"{mount.name} ring {i + 1}" if radius_m > 0 else f"{mount.name} centre"
         out.append(e)
     return out

@@ -35,21 +35,20 @@ struct Group<'a> {
     config: &'a MotorConfig,
 }
 
-fn groups(case: &Case) -> SdpsResult<Vec<Group<'_>>> {
+fn groups(case: &Case) -> Vec<Group<'_>> {
     let mut out = vec![Group {
         key: "motor".into(),
         name: "motor".into(),
         config: &case.motor,
     }];
     for (i, m) in case.motors.iter().enumerate() {
-        let name = m.name.clone().unwrap_or_else(|| format!("motor{}", i + 2));
         out.push(Group {
             key: format!("motors[{i}]"),
-            name,
+            name: crate::case::motor_group_name(i, m),
             config: m,
         });
     }
-    Ok(out)
+    out
 }
 
 /// The case with `config` as its only motor (for the single-motor builders).
@@ -84,7 +83,7 @@ pub fn check_motor_set(case: &Case) -> SdpsResult<()> {
             "motors: more motors need the stage's own [motor] (give the first one there)".into(),
         ));
     }
-    let groups = groups(case)?;
+    let groups = groups(case);
     let names: Vec<&str> = groups.iter().map(|g| g.name.as_str()).collect();
     let mut total = 0usize;
     for (gi, g) in groups.iter().enumerate() {
@@ -203,7 +202,7 @@ pub fn check_motor_set(case: &Case) -> SdpsResult<()> {
 
 /// The set of motors of a checked case.
 pub fn motor_set(case: &Case) -> SdpsResult<MotorSet> {
-    let groups = groups(case)?;
+    let groups = groups(case);
     // Index of each group's first copy, for burnout rules.
     let mut first_index = Vec::with_capacity(groups.len());
     let mut n = 0usize;
@@ -264,7 +263,7 @@ pub fn motor_set_mass(case: &Case) -> SdpsResult<(MassProperties, Vec<Propellant
     let mut hardware = MassProperties::ZERO;
     let mut parts = Vec::new();
     let mut index = 0usize;
-    for g in groups(case)? {
+    for g in groups(case) {
         let single = single_motor_case(case, g.config);
         let on_axis_hardware = super::curve_motor::hardware(&single).map_err(|e| rename(e, "motor", &g.key))?;
         let station = if g.config.kind == MotorKind::Curve {

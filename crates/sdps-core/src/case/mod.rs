@@ -537,12 +537,8 @@ impl MotorKind {
 /// "motor2", "motor3", ...); the copies of a group of `count` > 1 are
 /// labelled "<group>_1" .. "<group>_<count>", a single copy by its group.
 pub fn motor_labels(motor: &MotorConfig, motors: &[MotorConfig]) -> Vec<(String, String)> {
-    let groups = std::iter::once(("motor".to_string(), motor)).chain(
-        motors
-            .iter()
-            .enumerate()
-            .map(|(i, m)| (m.name.clone().unwrap_or_else(|| format!("motor{}", i + 2)), m)),
-    );
+    let groups = std::iter::once(("motor".to_string(), motor))
+        .chain(motors.iter().enumerate().map(|(i, m)| (motor_group_name(i, m), m)));
     let mut out = Vec::new();
     for (group, m) in groups {
         let n = m.copies();
@@ -556,6 +552,11 @@ pub fn motor_labels(motor: &MotorConfig, motors: &[MotorConfig]) -> Vec<(String,
         }
     }
     out
+}
+
+/// The name of entry `i` of a stage's `motors`: its `name`, default "motor2", "motor3", ...
+pub fn motor_group_name(i: usize, m: &MotorConfig) -> String {
+    m.name.clone().unwrap_or_else(|| format!("motor{}", i + 2))
 }
 
 impl MotorConfig {

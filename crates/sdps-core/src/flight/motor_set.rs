@@ -290,7 +290,8 @@ impl MotorSet {
 impl Propulsion for MotorSet {
     fn evaluate(&self, t_s: f64, states: &[f64], p_a: f64, d: &mut [f64]) -> PropulsionSample {
         let mut terms = ClusterTerms::default();
-        let mut samples = [PropulsionSample::default(); MAX_SET_MOTORS];
+        // Each motor's nozzle and thrust, for the moments about the centre found after the sums.
+        let mut nozzles = [(Vector3::zeros(), Vector3::zeros()); MAX_SET_MOTORS];
         let (mut thrust, mut mdot, mut propellant, mut nominal) = (Vector3::zeros(), 0.0, 0.0, 0.0);
         let mut weighted_exit = Vector3::zeros();
         let mut burning = false;
@@ -304,7 +305,7 @@ impl Propulsion for MotorSet {
             burning |= s.burning;
             terms.propellant_kg[i] = s.propellant_mass_kg;
             terms.mass_flow_kg_s[i] = s.mass_flow_kg_s;
-            samples[i] = s;
+            nozzles[i] = (s.nozzle_exit_body_m, s.thrust_body_n);
         }
         // The flow-weighted centre of the nozzles (their mean position while none flows).
         let centre = if mdot > 0.0 {
@@ -312,11 +313,11 @@ impl Propulsion for MotorSet {
         } else {
             self.mean_exit_body_m()
         };
-        for s in &samples[..self.motors.len()] {
-            let d_i = s.nozzle_exit_body_m - centre;
-            terms.thrust_moment_about_exit_n_m += d_i.cross(&s.thrust_body_n);
+        for (i, (exit, f)) in nozzles[..self.motors.len()].iter().enumerate() {
+            let d_i = exit - centre;
+            terms.thrust_moment_about_exit_n_m += d_i.cross(f);
             terms.jet_damping_spread_kg_m2_s +=
-                s.mass_flow_kg_s * (Matrix3::identity() * d_i.norm_squared() - d_i * d_i.transpose());
+                terms.mass_flow_kg_s[i] * (Matrix3::identity() * d_i.norm_squared() - d_i * d_i.transpose());
         }
         PropulsionSample {
             thrust_body_n: thrust,
