@@ -251,6 +251,7 @@ pub fn motor_set(case: &Case) -> SdpsResult<MotorSet> {
                 rule,
                 ignition_known: false,
                 never_lit: false,
+                origin: None,
             });
         }
     }

@@ -14,7 +14,7 @@ use crate::case::{bounds, Case, MotorKind};
 use crate::env::{LaunchDayOffsets, StandardAtmosphere};
 use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::n2o;
-mod pods;
+pub(crate) mod pods;
 use pods::{check_pod_sets, pod_copies, pod_set};
 pub use pods::{pod_angles_rad, pod_key, PodCopy};
 

@@ -19,7 +19,9 @@ use crate::case::stages::{IgnitionAfter, SeparationTrigger};
 use crate::case::{AeroConfig, Case, MotorConfig, MotorKind, RecoveryConfig};
 use crate::dynamics::models::{MassModel, PropulsionSample};
 use crate::error::{SdpsError, SdpsResult};
-use crate::flight::staging::{Separation, SeparationRule, StagedSetup};
+use crate::flight::motor::Motor;
+use crate::flight::motor_set::{MotorOrigin, UPPER_BODY};
+use crate::flight::staging::{Placement, Separation, SeparationRule, StagedSetup};
 use crate::vehicle::MassProperties;
 
 /// The single-body cases of a staged case.
@@ -34,6 +36,16 @@ pub struct StageCases {
     pub dropped: Vec<Case>,
     /// Where each dropped stage's station 0 lies in the stack's stations, m.
     pub dropped_origin_m: Vec<f64>,
+    /// `carried[k]`: the motors of the stages above that stack k flies (lit
+    /// while stage k is attached), as (entry name in stack k, whose motor it is).
+    pub carried: Vec<Vec<(String, MotorOrigin)>>,
+    /// `unlit_motors[j]`: body j (the stages in order, then the upper stage)
+    /// in the stack's stations with only its motors that ride unlit until a
+    /// separation (those carried lit are in the stacks' own sets).
+    pub unlit_motors: Vec<Case>,
+    /// `copies[k]`: the bodies stage k drops, one per pod of a parallel stage
+    /// (its components all in one pod set), else one on the axis.
+    pub copies: Vec<Vec<Placement>>,
 }
 
 /// The case reduced to the components whose stage `keep` accepts, with a motor
@@ -243,9 +255,40 @@ pub fn stage_cases(case: &Case) -> SdpsResult<StageCases> {
                 i += 1;
                 ok
             });
-            c
+            // The motors of the stages above that light with this one attached fly in its set.
+            let mut tags = Vec::new();
+            for j in k + 1..=names.len() {
+                for (mut m, origin) in carried_entries(case, j) {
+                    if m.kind == MotorKind::Hybrid || c.motor.kind == MotorKind::Hybrid {
+                        return Err(SdpsError::Config(format!(
+                            "{}: the {} motor lights while stage {:?} is attached, and a hybrid motor flies \
+                             alone: light it after the separation (ignition_after = \"separation\")",
+                            motor_key(case, j, &origin.group),
+                            origin.body,
+                            names[k]
+                        )));
+                    }
+                    if c.motor.kind == MotorKind::None {
+                        return Err(SdpsError::Config(format!(
+                            "stages[{k}].motor: stage {:?} has no motor, but the {} motor {:?} lights while it is \
+                             attached: give the stage a motor, or light that one after the separation",
+                            names[k], origin.body, origin.group
+                        )));
+                    }
+                    let entry = carried_name(&origin.body, &origin.group);
+                    m.name = Some(entry.clone());
+                    if m.ignition_after == IgnitionAfter::Burnout {
+                        let of = m.ignition_after_motor.as_deref().unwrap_or("motor");
+                        m.ignition_after_motor = Some(carried_name(&origin.body, of));
+                    }
+                    c.motors.push(m);
+                    tags.push((entry, origin));
+                }
+            }
+            Ok((c, tags))
         })
-        .collect();
+        .collect::<SdpsResult<Vec<_>>>()?;
+    let (stack, carried): (Vec<Case>, Vec<_>) = stack.into_iter().unzip();
     let upper = body_case(
         case,
         &case.name,
@@ -256,25 +299,252 @@ pub fn stage_cases(case: &Case) -> SdpsResult<StageCases> {
     );
     let mut dropped = Vec::new();
     let mut dropped_origin_m = Vec::new();
-    for st in &case.stages {
+    let mut copies = Vec::new();
+    for (k, st) in case.stages.iter().enumerate() {
         let keep = |s: Option<&str>| s == Some(st.name.as_str());
-        let (c, origin) = with_front_face(body_case(
-            case,
-            &st.name,
-            keep,
-            &st.motor,
-            &st.motors,
-            st.recovery.clone(),
-        ))?;
+        let body = body_case(case, &st.name, keep, &st.motor, &st.motors, st.recovery.clone());
+        let (c, origin, placements) = match parallel_stage_pods(case, k)? {
+            Some(pods) => one_pod(body, k, pods)?,
+            None => {
+                let (c, origin) = with_front_face(body)?;
+                (c, origin, vec![Placement::ON_AXIS])
+            }
+        };
         dropped.push(c);
         dropped_origin_m.push(origin);
+        copies.push(placements);
     }
+    let unlit_motors = (0..=names.len()).map(|j| unlit_motor_case(case, j)).collect();
     Ok(StageCases {
         stack,
         upper,
         dropped,
         dropped_origin_m,
+        carried,
+        unlit_motors,
+        copies,
     })
+}
+
+/// The names of the bodies a staged case's separations drop, in order: each
+/// stage's name, or `<stage>_1`, `<stage>_2`, ... for the pods of a parallel stage.
+pub fn dropped_body_names(case: &Case) -> Vec<String> {
+    let names: Vec<String> = case.stages.iter().map(|s| s.name.clone()).collect();
+    let copies: Vec<Vec<Placement>> = (0..names.len())
+        .map(|k| {
+            let n = parallel_stage_pods(case, k)
+                .ok()
+                .flatten()
+                .map_or(1, |p| p.count as usize);
+            vec![Placement::ON_AXIS; n]
+        })
+        .collect();
+    crate::flight::staging::body_names(&names, &copies)
+}
+
+/// Body j's motors: stage j's (j < the number of stages), else the upper stage's.
+fn body_motors(case: &Case, j: usize) -> (&str, &MotorConfig, &[MotorConfig]) {
+    match case.stages.get(j) {
+        Some(st) => (st.name.as_str(), &st.motor, &st.motors),
+        None => (UPPER_BODY, &case.motor, &case.motors),
+    }
+}
+
+/// The key of body j's motor entry `group` in the case ("motor", "motors[1]", "stages[0].motor", ...).
+fn motor_key(case: &Case, j: usize, group: &str) -> String {
+    let (_, _, motors) = body_motors(case, j);
+    let prefix = if j < case.stages.len() {
+        format!("stages[{j}].")
+    } else {
+        String::new()
+    };
+    let entry = match motors
+        .iter()
+        .enumerate()
+        .position(|(i, m)| crate::case::motor_group_name(i, m) == group)
+    {
+        Some(i) => format!("motors[{i}]"),
+        None => "motor".to_string(),
+    };
+    format!("{prefix}{entry}")
+}
+
+/// The name of a carried motor's entry in a stack's set: "<body>_<entry>".
+fn carried_name(body: &str, group: &str) -> String {
+    format!("{body}_{group}")
+}
+
+/// Body j's motor entries with whether each lights while the stage below is
+/// still attached: lit from the launch, at an altitude, or at the burnout of
+/// one that is (not those that wait on a separation).
+fn entries_lit_attached(case: &Case, j: usize) -> Vec<(String, &MotorConfig, bool)> {
+    let (_, motor, motors) = body_motors(case, j);
+    let mut entries: Vec<(String, &MotorConfig, bool)> = Vec::new();
+    if motor.kind != MotorKind::None {
+        entries.push(("motor".to_string(), motor, false));
+    }
+    for (i, m) in motors.iter().enumerate() {
+        entries.push((crate::case::motor_group_name(i, m), m, false));
+    }
+    // A burnout chain is carried when its first motor is (chains are checked acyclic).
+    for _ in 0..=entries.len() {
+        for i in 0..entries.len() {
+            let lit = match entries[i].1.ignition_after {
+                IgnitionAfter::Launch | IgnitionAfter::Altitude => true,
+                IgnitionAfter::Separation => false,
+                IgnitionAfter::Burnout => {
+                    let of = entries[i].1.ignition_after_motor.as_deref().unwrap_or("motor");
+                    entries.iter().any(|(g, _, c)| g == of && *c)
+                }
+            };
+            entries[i].2 = lit;
+        }
+    }
+    entries
+}
+
+/// The motors of body j (a stage above the lowest, or the upper stage) that a
+/// stack below it carries lit, with their origin.
+fn carried_entries(case: &Case, j: usize) -> Vec<(MotorConfig, MotorOrigin)> {
+    let (body, _, _) = body_motors(case, j);
+    entries_lit_attached(case, j)
+        .into_iter()
+        .filter(|(_, _, lit)| *lit)
+        .map(|(group, m, _)| {
+            (
+                m.clone(),
+                MotorOrigin {
+                    body: body.to_string(),
+                    group,
+                },
+            )
+        })
+        .collect()
+}
+
+/// Body j in the stack's stations with only the motors that ride unlit below
+/// it (for their loaded mass, [`loaded_motor`]).
+fn unlit_motor_case(case: &Case, j: usize) -> Case {
+    let names: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
+    let unlit: Vec<MotorConfig> = entries_lit_attached(case, j)
+        .into_iter()
+        .filter(|(_, _, lit)| !*lit)
+        .map(|(_, m, _)| m.clone())
+        .collect();
+    let (motor, motors) = match unlit.split_first() {
+        Some((first, rest)) => (first.clone(), rest.to_vec()),
+        None => (MotorConfig::default(), Vec::new()),
+    };
+    let keep = |s: Option<&str>| match names.get(j) {
+        Some(name) => s == Some(*name),
+        None => s.is_none(),
+    };
+    body_case(case, "unlit motors", keep, &motor, &motors, RecoveryConfig::default())
+}
+
+/// The pod set of a parallel stage: stage k's components all in one pod set.
+fn parallel_stage_pods(case: &Case, k: usize) -> SdpsResult<Option<&crate::case::vehicle::PodSetConfig>> {
+    let name = case.stages[k].name.as_str();
+    let own: Vec<_> = case
+        .vehicle
+        .components
+        .iter()
+        .filter(|c| c.stage.as_deref() == Some(name))
+        .collect();
+    let Some(pod) = own.first().and_then(|c| c.pod.as_deref()) else {
+        return Ok(None);
+    };
+    if let Some(c) = own.iter().find(|c| c.pod.as_deref() != Some(pod)) {
+        return Err(SdpsError::invalid(
+            format!("vehicle.components.{}.pod", c.name),
+            format!("{:?}", c.pod.as_deref().unwrap_or("")),
+            format!(
+                "pod = {pod:?} as the rest of stage {name:?}: a parallel stage's components are all in one pod set"
+            ),
+        ));
+    }
+    Ok(case.vehicle.pods.iter().find(|p| p.name == pod))
+}
+
+/// A parallel stage as one of its pods flying alone (pod components on its
+/// own axis, its motors one per pod on the pod's axis), and where each pod sits
+/// in the stack.
+fn one_pod(
+    mut c: Case,
+    k: usize,
+    pods: &crate::case::vehicle::PodSetConfig,
+) -> SdpsResult<(Case, f64, Vec<Placement>)> {
+    let angles = super::parts::pods::pod_angles_rad(pods);
+    for (key, m) in std::iter::once(("motor".to_string(), &mut c.motor)).chain(
+        c.motors
+            .iter_mut()
+            .enumerate()
+            .map(|(i, m)| (format!("motors[{i}]"), m)),
+    ) {
+        if m.kind == MotorKind::None {
+            continue;
+        }
+        let ring = (m.copies(), m.radial_offset_m.unwrap_or(0.0), m.angle_deg.unwrap_or(0.0));
+        let same_angle = ((ring.2 - pods.angle_deg) / (360.0 / pods.count as f64)).fract().abs() < 1e-9;
+        if ring.0 != pods.count || (ring.1 - pods.radial_offset_m).abs() > 1e-9 || !same_angle {
+            return Err(SdpsError::invalid(
+                format!("stages[{k}].{key}.count"),
+                ring.0,
+                format!(
+                    "one motor on each pod's axis of the parallel stage (count = {}, radial_offset_m = {}, \
+                     angle_deg = {})",
+                    pods.count, pods.radial_offset_m, pods.angle_deg
+                ),
+            ));
+        }
+        (m.count, m.radial_offset_m, m.angle_deg) = (None, None, None);
+    }
+    for x in &mut c.vehicle.components {
+        x.pod = None;
+    }
+    // The pod's own diameter is its reference (its static margin in its own calibres).
+    let diameter = c
+        .vehicle
+        .components
+        .iter()
+        .filter(|x| !x.shape.is_nose() || x.outer_diameter_m.is_some())
+        .filter_map(|x| x.outer_diameter_m.or(x.aft_diameter_m))
+        .fold(0.0, f64::max);
+    if diameter > 0.0 {
+        c.vehicle.reference_diameter_m = Some(diameter);
+        c.vehicle.reference_area_m2 = None;
+    }
+    let front = c
+        .vehicle
+        .components
+        .iter()
+        .min_by(|a, b| a.position_m.total_cmp(&b.position_m))
+        .map(|x| (x.shape.is_nose(), x.position_m));
+    let (c, origin) = match front {
+        Some((true, origin)) => {
+            for x in &mut c.vehicle.components {
+                x.position_m -= origin;
+            }
+            for m in std::iter::once(&mut c.motor).chain(c.motors.iter_mut()) {
+                for key in [&mut m.propellant_cg_station_m, &mut m.nozzle_exit_station_m] {
+                    if let Some(v) = key.as_mut() {
+                        *v -= origin;
+                    }
+                }
+            }
+            (c, origin)
+        }
+        _ => with_front_face(c)?,
+    };
+    let placements = angles
+        .into_iter()
+        .map(|phi| Placement {
+            roll_rad: phi,
+            offset_y_m: pods.radial_offset_m * phi.cos(),
+            offset_z_m: pods.radial_offset_m * phi.sin(),
+        })
+        .collect();
+    Ok((c, origin, placements))
 }
 
 /// Length of the blunt front face given to a dropped stage, in its diameters.
@@ -389,19 +659,11 @@ fn loaded_motor(body: &Case) -> SdpsResult<MassProperties> {
     Ok(MassProperties::new(m, cg, inertia))
 }
 
-/// Each body's loaded motors in the stack's stations: `[stage 0, stage 1, ..,
-/// upper]`; stack k carries those after k, unlit.
+/// Each body's loaded motors that ride unlit, in the stack's stations: `[stage
+/// 0, stage 1, .., upper]`; stack k carries those after k (the motors lit
+/// while attached fly in the stacks' own sets instead).
 pub fn loaded_motors_in_stack(cases: &StageCases) -> SdpsResult<Vec<MassProperties>> {
-    let n = cases.dropped.len();
-    let mut unlit: Vec<MassProperties> = Vec::with_capacity(n + 1);
-    for k in 0..n {
-        // A dropped stage's stations start at its own fore end: back to the stack's.
-        let m = loaded_motor(&cases.dropped[k])?;
-        let shift = Vector3::new(-cases.dropped_origin_m[k], 0.0, 0.0);
-        unlit.push(MassProperties::new(m.mass_kg, m.cg_m + shift, m.inertia_cg_kg_m2));
-    }
-    unlit.push(loaded_motor(&cases.upper)?);
-    Ok(unlit)
+    cases.unlit_motors.iter().map(loaded_motor).collect()
 }
 
 /// The flight setups of a staged case.
@@ -418,6 +680,14 @@ pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
         }
         let mut setup = FlightSetup::from_case(stack)?;
         setup.mass = Box::new(mass);
+        if let Some(Motor::Set(set)) = setup.motor.as_mut() {
+            for m in &mut set.motors {
+                m.origin = cases.carried[k]
+                    .iter()
+                    .find(|(entry, _)| *entry == m.group)
+                    .map(|(_, origin)| origin.clone());
+            }
+        }
         phases.push(setup);
     }
     phases.push(FlightSetup::from_case(&cases.upper)?);
@@ -455,6 +725,8 @@ pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
         phases,
         dropped,
         dropped_origin_m: cases.dropped_origin_m,
+        copies: cases.copies,
+        bodies: (0..n).map(|j| body_motors(case, j).0.to_string()).collect(),
         separations,
         ignite_after_separation,
     })

@@ -3,7 +3,7 @@
 //! hybrid model ([`super::hybrid`]).
 
 use super::hybrid::HybridPropulsion;
-use super::motor_set::MotorSet;
+use super::motor_set::{MotorIdentity, MotorSet};
 use crate::dynamics::models::{Propulsion, PropulsionSample};
 use crate::env::atmosphere::P0_STANDARD_PA;
 use crate::propulsion::curve::ThrustCurve;
@@ -205,6 +205,58 @@ impl Motor {
         }
     }
 
+    /// The thrust-curve motors with their identities (`body` the motor's own
+    /// body) and whether each one's ignition is known and whether it will never light.
+    fn curve_members(&self, body: &str) -> Vec<(MotorIdentity, &CurveMotor, bool, bool)> {
+        match self {
+            Motor::Curve(m) => vec![((body.to_string(), "motor".to_string(), 0), m, true, false)],
+            Motor::Set(s) => s
+                .identities(body)
+                .into_iter()
+                .zip(&s.motors)
+                .map(|(id, m)| (id, &m.motor, m.ignition_known, m.never_lit))
+                .collect(),
+            Motor::Hybrid(_) => Vec::new(),
+        }
+    }
+
+    /// Takes over the burn of each of its thrust-curve motors that `from`
+    /// flew (a staged flight's next phase or dropped stage after a
+    /// separation): its ignition, burn phase, failure and cut-off. `body` is
+    /// this motor's own body, `from_body` that of `from`; `rename` maps an
+    /// identity here to the one it has in `from` (a pod copy's motor is copy p
+    /// of the stack's ring). Nozzles and thrust directions stay this motor's own
+    /// (its body's stations).
+    pub fn take_burn_from(
+        &mut self,
+        body: &str,
+        from: &Motor,
+        from_body: &str,
+        rename: impl Fn(&MotorIdentity) -> MotorIdentity,
+    ) {
+        let source = from.curve_members(from_body);
+        let find = |id: &MotorIdentity| source.iter().find(|(sid, ..)| *sid == rename(id));
+        match self {
+            Motor::Curve(m) => {
+                if let Some((_, src, _, _)) = find(&(body.to_string(), "motor".to_string(), 0)) {
+                    copy_burn(m, src);
+                }
+            }
+            Motor::Set(set) => {
+                let ids = set.identities(body);
+                for (member, id) in set.motors.iter_mut().zip(&ids) {
+                    if let Some((_, src, known, never)) = find(id) {
+                        copy_burn(&mut member.motor, src);
+                        member.ignition_known = *known;
+                        member.never_lit = *never;
+                    }
+                }
+                set.reschedule();
+            }
+            Motor::Hybrid(_) => {}
+        }
+    }
+
     /// The hybrid model, if this is one.
     pub fn hybrid(&self) -> Option<&HybridPropulsion> {
         match self {
@@ -212,4 +264,12 @@ impl Motor {
             Motor::Curve(_) | Motor::Set(_) => None,
         }
     }
+}
+
+/// The burn of `src` given to `to` (the same motor in another body's stations).
+fn copy_burn(to: &mut CurveMotor, src: &CurveMotor) {
+    to.ignition_time_s = src.ignition_time_s;
+    to.phase = src.phase;
+    to.thrust_scale = src.thrust_scale;
+    to.cutoff_s = src.cutoff_s;
 }

@@ -47,7 +47,24 @@ pub struct SetMotor {
     pub ignition_known: bool,
     /// It will not light in this flight (its altitude was never reached).
     pub never_lit: bool,
+    /// A motor of a stage above, carried by a staged vehicle's stack and lit
+    /// while that stage is still attached (None: the stage's own motor).
+    pub origin: Option<MotorOrigin>,
 }
+
+/// Where a carried motor belongs: the body (a stage's name, or
+/// [`UPPER_BODY`]) and its entry's name there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorOrigin {
+    pub body: String,
+    pub group: String,
+}
+
+/// The name of a staged vehicle's upper stage in carried motors' labels.
+pub const UPPER_BODY: &str = "upper";
+
+/// Which motor of which body a set's member is: (body, entry, copy of the entry).
+pub type MotorIdentity = (String, String, usize);
 
 /// The motors of a stage.
 #[derive(Debug, Clone, PartialEq)]
@@ -117,6 +134,21 @@ impl MotorSet {
             }
         }
         self.resolve_burnout_chains();
+    }
+
+    /// Each member's identity, its own body being `body`: the same motor keeps
+    /// it in every phase of a staged flight and in its dropped stage.
+    pub fn identities(&self, body: &str) -> Vec<MotorIdentity> {
+        let mut out: Vec<MotorIdentity> = Vec::with_capacity(self.motors.len());
+        for m in &self.motors {
+            let (b, g) = match &m.origin {
+                Some(o) => (o.body.clone(), o.group.clone()),
+                None => (body.to_string(), m.group.clone()),
+            };
+            let copy = out.iter().filter(|(ob, og, _)| *ob == b && *og == g).count();
+            out.push((b, g, copy));
+        }
+        out
     }
 
     fn set_ignition(&mut self, i: usize, t_s: f64) {
@@ -214,6 +246,19 @@ impl MotorSet {
             if m.never_lit {
                 continue;
             }
+            if !m.ignition_known {
+                return None;
+            }
+            last = last.max(m.motor.burnout_time_s());
+        }
+        Some(last)
+    }
+
+    /// The last burnout of the set's own motors (not those carried for a stage
+    /// above), once each of them that will light has a known ignition, s.
+    pub fn own_last_burnout_s(&self) -> Option<f64> {
+        let mut last = f64::NEG_INFINITY;
+        for m in self.motors.iter().filter(|m| m.origin.is_none() && !m.never_lit) {
             if !m.ignition_known {
                 return None;
             }

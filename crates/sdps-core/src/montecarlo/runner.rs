@@ -14,6 +14,7 @@ use crate::case::Case;
 use crate::case::MotorKind;
 use crate::error::{SdpsError, SdpsResult};
 use crate::flight::motor::Motor;
+use crate::flight::motor_set::{MotorIdentity, UPPER_BODY};
 use crate::flight::staging::StagedSetup;
 use crate::flight::{EndReason, FlightSetup, Summary};
 use rayon::prelude::*;
@@ -228,7 +229,7 @@ impl Plan {
             samples: config.samples,
             failure_names,
             stop_at_max_time: case.simulation.stop == crate::case::StopCondition::MaxTime,
-            body_names: case.stages.iter().map(|st| st.name.clone()).collect(),
+            body_names: crate::build::stages::dropped_body_names(case),
         })
     }
 
@@ -268,7 +269,7 @@ impl Plan {
             samples,
             failure_names: Vec::new(),
             stop_at_max_time: case.simulation.stop == crate::case::StopCondition::MaxTime,
-            body_names: case.stages.iter().map(|st| st.name.clone()).collect(),
+            body_names: crate::build::stages::dropped_body_names(case),
         })
     }
 
@@ -426,21 +427,25 @@ impl Plan {
                         }
                     }
                     FailureKind::SetMotorNoIgnition { label } => {
-                        if let (true, Some(Motor::Set(set))) = (occurs, sample.upper_mut().motor.as_mut()) {
-                            for m in set.motors.iter_mut().filter(|m| &m.label == label) {
-                                m.motor.thrust_scale = 0.0;
-                            }
+                        if let (true, Some(id)) = (occurs, upper_motor_identity(&case, label)) {
+                            sample.fail_motors(|m| *m == id, true, None);
                         }
                     }
-                    // The stack of phase k flies stage k's motors (and hands them to the dropped stage).
+                    // A lower stage's `motor`, in the stacks that fly it (and handed to the dropped stage).
                     FailureKind::StageNoIgnition { stage } => {
-                        if let (true, SampleSetup::Staged(s)) = (occurs, &mut sample) {
-                            apply_motor_failures(&mut s.phases[*stage], true, None);
+                        if occurs {
+                            let name = case.stages[*stage].name.as_str();
+                            sample.fail_motors(|(b, g, _)| b == name && g == "motor", true, None);
                         }
                     }
                 }
             }
-            apply_motor_failures(sample.upper_mut(), no_ignition, draw.burn_fraction);
+            // The upper stage's `motor`, wherever it flies (in a stack that carries it lit).
+            sample.fail_motors(
+                |(b, g, _)| b == UPPER_BODY && g == "motor",
+                no_ignition,
+                draw.burn_fraction,
+            );
         }
         Ok(sample)
     }
@@ -498,6 +503,24 @@ impl SampleSetup {
         }
     }
 
+    /// Applies a motor failure to the motors `select` picks by identity, in
+    /// every phase that flies them (a staged vehicle's stacks and upper stage).
+    fn fail_motors(&mut self, select: impl Fn(&MotorIdentity) -> bool, no_ignition: bool, burn_fraction: Option<f64>) {
+        if !no_ignition && burn_fraction.is_none() {
+            return;
+        }
+        match self {
+            SampleSetup::One(s) => apply_motor_failures(s, UPPER_BODY, &select, no_ignition, burn_fraction),
+            SampleSetup::Staged(s) => {
+                let bodies = s.bodies.clone();
+                for (j, phase) in s.phases.iter_mut().enumerate() {
+                    let body = bodies.get(j).map_or(UPPER_BODY, String::as_str);
+                    apply_motor_failures(phase, body, &select, no_ignition, burn_fraction);
+                }
+            }
+        }
+    }
+
     fn setups_mut(&mut self) -> Vec<&mut FlightSetup> {
         match self {
             SampleSetup::One(s) => vec![s.as_mut()],
@@ -513,34 +536,50 @@ impl SampleSetup {
     }
 }
 
-/// Applies the motor failures of a sample: a motor that does not ignite gives no
-/// thrust and keeps its propellant; an early burnout ends the burn at `fraction`
-/// of its duration. The hook for other motor models (the hybrid motor) is here:
-/// they take the same two failures.
-fn apply_motor_failures(setup: &mut FlightSetup, no_ignition: bool, burn_fraction: Option<f64>) {
+/// The identity of the upper stage's motor `label` (a copy of one of its entries).
+fn upper_motor_identity(case: &Case, label: &str) -> Option<MotorIdentity> {
+    let labels = crate::case::motor_labels(&case.motor, &case.motors);
+    let at = labels.iter().position(|(_, l)| l == label)?;
+    let group = labels[at].0.clone();
+    let copy = labels[..at].iter().filter(|(g, _)| *g == group).count();
+    Some((UPPER_BODY.to_string(), group, copy))
+}
+
+/// Applies the motor failures of a sample to the motors of `setup` (whose own
+/// body is `body`) that `select` picks: a motor that does not ignite gives no
+/// thrust and keeps its propellant; an early burnout ends the burn at
+/// `fraction` of its duration. The hook for other motor models (the hybrid
+/// motor) is here: they take the same two failures.
+fn apply_motor_failures(
+    setup: &mut FlightSetup,
+    body: &str,
+    select: &dyn Fn(&MotorIdentity) -> bool,
+    no_ignition: bool,
+    burn_fraction: Option<f64>,
+) {
+    let own_motor = (body.to_string(), "motor".to_string(), 0);
     match setup.motor.as_mut() {
-        Some(Motor::Curve(m)) => {
-            if no_ignition {
-                m.thrust_scale = 0.0;
-            }
-            if let Some(f) = burn_fraction {
-                m.cutoff_s = f * m.curve.end_time_s();
-            }
-        }
-        Some(Motor::Hybrid(h)) => h.apply_failures(no_ignition, burn_fraction),
-        // A set: the failures of `motor.*` strike every copy of the stage's `motor`.
+        Some(Motor::Curve(m)) if select(&own_motor) => fail_curve(m, no_ignition, burn_fraction),
+        Some(Motor::Hybrid(h)) if select(&own_motor) => h.apply_failures(no_ignition, burn_fraction),
         Some(Motor::Set(set)) => {
-            for m in set.motors.iter_mut().filter(|m| m.group == "motor") {
-                if no_ignition {
-                    m.motor.thrust_scale = 0.0;
-                }
-                if let Some(f) = burn_fraction {
-                    m.motor.cutoff_s = f * m.motor.curve.end_time_s();
+            let ids = set.identities(body);
+            for (m, id) in set.motors.iter_mut().zip(&ids) {
+                if select(id) {
+                    fail_curve(&mut m.motor, no_ignition, burn_fraction);
                 }
             }
             set.reschedule();
         }
-        None => {}
+        _ => {}
+    }
+}
+
+fn fail_curve(m: &mut crate::flight::motor::CurveMotor, no_ignition: bool, burn_fraction: Option<f64>) {
+    if no_ignition {
+        m.thrust_scale = 0.0;
+    }
+    if let Some(f) = burn_fraction {
+        m.cutoff_s = f * m.curve.end_time_s();
     }
 }
 

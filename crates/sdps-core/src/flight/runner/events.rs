@@ -123,6 +123,7 @@ impl Runner<'_> {
             }
         }
         self.advance_motor_set(t, y);
+        self.arm_separation_at_own_burnout(t);
         if let Some(m) = &self.motor {
             let due = m.scheduled_burnout_time_s().is_some_and(|tb| t >= tb - 1e-12);
             if !self.burnout_done && due {
@@ -190,7 +191,8 @@ impl Runner<'_> {
         self.summary.burnout_altitude_agl_m = Some(e.local.altitude_m - self.setup.pad.geo.altitude_m);
         self.summary.burnout_mach = Some(e.mach);
         self.event(FlightEvent::Burnout.name(), t, y);
-        if let Some(sep) = self.separation().filter(|s| s.rule == SeparationRule::AfterBurnout) {
+        let sep = self.separation().filter(|s| s.rule == SeparationRule::AfterBurnout);
+        if let Some(sep) = sep.filter(|_| !self.carries_motors()) {
             self.separation_due_s = Some(t + sep.delay_s);
             self.pending_split |= sep.delay_s <= 0.0;
         }
