@@ -25,6 +25,7 @@ mod montecarlo;
 mod motor_database;
 mod motor_sets;
 mod nasa_check_cases;
+mod parallel_stages;
 mod pods;
 mod propulsion_models;
 mod staging;
