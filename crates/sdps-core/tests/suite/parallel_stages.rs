@@ -192,13 +192,20 @@ fn core_and_boosters_burn_together_and_the_core_burns_on_after_the_separation() 
     // core burns on (thrust and flow) from the split state, + 2 J / m_u.
     let wu = -value(&flight, i + 1, "v_down_m_s");
     let wu_expected = rocket(w + 2.0 * impulse / mu, mu, CORE_THRUST_N, mdot_core, tu - t_s);
-    assert!((wu - wu_expected).abs() < 1e-8 * wu, "upper speed {wu} vs {wu_expected}");
+    assert!(
+        (wu - wu_expected).abs() < 1e-8 * wu,
+        "upper speed {wu} vs {wu_expected}"
+    );
     assert!((value(&flight, i + 1, "thrust_n") - CORE_THRUST_N).abs() < 1e-9);
     // Momentum at the separation (1e-9 relative: round-off of the split).
     let wd: Vec<f64> = flight.bodies.iter().map(|b| -value(b, 0, "v_down_m_s")).collect();
     let wu0 = w + 2.0 * impulse / mu;
     let p_after = mu * wu0 + md[0] * wd[0] + md[1] * wd[1];
-    assert!((p_after - m_s * w).abs() < 1e-9 * m_s * w, "momentum {p_after} vs {}", m_s * w);
+    assert!(
+        (p_after - m_s * w).abs() < 1e-9 * m_s * w,
+        "momentum {p_after} vs {}",
+        m_s * w
+    );
     for (b, (&m, &v)) in flight.bodies.iter().zip(md.iter().zip(&wd)) {
         assert!((v - (w - impulse / m)).abs() < 1e-9 * w, "booster speed {v}");
         assert_eq!(b.summary.end_reason, "ground impact");
@@ -251,7 +258,10 @@ fn a_core_motor_lit_after_the_separation_rides_unlit_on_the_boosters() {
     let mu = value(&flight, i + 1, "mass_kg") + mdot_core * (tu - t_s);
     let v_core = rocket(w, mu, CORE_THRUST_N, mdot_core, CORE_BURN_S);
     let burnout_speed = flight.summary.burnout_speed_m_s.unwrap();
-    assert!((burnout_speed - v_core).abs() < 1e-8 * v_core, "{burnout_speed} vs {v_core}");
+    assert!(
+        (burnout_speed - v_core).abs() < 1e-8 * v_core,
+        "{burnout_speed} vs {v_core}"
+    );
     // The upper stage's burnout (the stack's own, the boosters', is an event before it).
     let t_core = flight.summary.burnout_time_s.unwrap();
     assert!((t_core - (t_s + CORE_BURN_S)).abs() < 1e-9, "core burnout at {t_core}");
@@ -259,10 +269,58 @@ fn a_core_motor_lit_after_the_separation_rides_unlit_on_the_boosters() {
 
 #[test]
 fn a_parallel_stage_needs_one_motor_on_each_pod() {
-    let text = case_text(0.0, "").replace("count = 2\nradial_offset_m = 0.1\nangle_deg = 0.0\n[stages.separation]", "count = 2\nradial_offset_m = 0.05\nangle_deg = 0.0\n[stages.separation]");
+    let text = case_text(0.0, "").replace(
+        "count = 2\nradial_offset_m = 0.1\nangle_deg = 0.0\n[stages.separation]",
+        "count = 2\nradial_offset_m = 0.05\nangle_deg = 0.0\n[stages.separation]",
+    );
     let err = Case::from_toml_str(&text, Path::new(".")).unwrap_err().to_string();
     assert!(
         err.starts_with("stages[0].motor.count = 2: expected one motor on each pod's axis"),
         "{err}"
+    );
+}
+
+/// The summary of a one-sample Monte Carlo of the vehicle with `what` failing for sure.
+fn failed_sample(what: &str) -> sdps_core::flight::Summary {
+    use sdps_core::montecarlo::{Plan, Status};
+    let fail = format!("[montecarlo]\nsamples = 1\n[[montecarlo.fail]]\nwhat = \"{what}\"\nprobability = 1.0");
+    let text = case_text(0.0, "") + &fail;
+    let plan = Plan::monte_carlo(&Case::from_toml_str(&text, Path::new(".")).unwrap(), Some(1), None).unwrap();
+    let result = plan.run(&[0], 1).unwrap().remove(0);
+    assert_eq!(result.status, Status::Ok, "{what}: {:?}", result.reason);
+    assert_eq!(result.bodies.len(), 2, "both boosters' landing points");
+    result.summary.unwrap()
+}
+
+#[test]
+fn a_failed_core_or_failed_boosters_fail_in_every_phase_that_flies_them() {
+    let mdot_core = CORE_PROPELLANT_KG / CORE_BURN_S;
+    let nominal = build::simulate(&case(0.0, "")).unwrap();
+    let m0 = value(&nominal, 0, "mass_kg");
+    let t_s = BOOSTER_BURN_S + SEPARATION_DELAY_S;
+    let i = row_at(&nominal, t_s);
+    let tu = value(&nominal, i + 1, "time_s");
+    // The upper stage's mass at the split does not depend on the boosters' burn.
+    let mu = value(&nominal, i + 1, "mass_kg") + mdot_core * (tu - t_s);
+
+    // The core does not ignite: the boosters alone push the stack with the core's
+    // propellant on board, and the upper stage coasts from their burnout to its
+    // apogee at t_b + v_b / g (1e-5 s: the apogee's location over a 22 s coast).
+    let q = 2.0 * BOOSTER_PROPELLANT_KG / BOOSTER_BURN_S;
+    let v_b = rocket(0.0, m0, 2.0 * BOOSTER_THRUST_N, q, BOOSTER_BURN_S);
+    let core_failed = failed_sample("motor.no_ignition");
+    let t_apogee = core_failed.apogee_time_s.unwrap();
+    let expected = BOOSTER_BURN_S + v_b / G;
+    assert!((t_apogee - expected).abs() < 1e-5, "apogee at {t_apogee} vs {expected}");
+
+    // The boosters do not ignite: the core lifts the stack and its dead boosters,
+    // which still separate at their scheduled burnout + delay, then burns on.
+    let boosters_failed = failed_sample("stages.boosters.motor.no_ignition");
+    let v_s = rocket(0.0, m0, CORE_THRUST_N, mdot_core, t_s);
+    let v_core = rocket(v_s, mu, CORE_THRUST_N, mdot_core, CORE_BURN_S - t_s);
+    let burnout = boosters_failed.burnout_speed_m_s.unwrap();
+    assert!(
+        (burnout - v_core).abs() < 1e-8 * v_core,
+        "burnout speed {burnout} vs {v_core}"
     );
 }
