@@ -351,7 +351,8 @@ def test_cli_import_and_run(design, tmp_path):
 #: carry motors in pods, named in the notes; test_every_other_design_says_why_it_is_not_compared checks the list).
 MASS_COMPARABLE = ["3d-printable-nose-cone-and-fins", "a-simple-model-rocket", "airstart-timing", "arc-payload-rocket",
                    "base-drag-hack-short-wide", "chute-release", "clustered-motors", "deployable-payload",
-                   "dual-parachute-deployment", "pods-airframes-and-winglets", "simulation-extensions", "simulation-scripting",
+                   "dual-parachute-deployment", "parallel-booster-staging", "pods-airframes-and-winglets",
+                   "pods-powered-with-recovery-deployment", "simulation-extensions", "simulation-scripting",
                    "three-stage-low-power-rocket", "tube-fin-rocket", "two-stage-high-power-rocket"]
 #: Notes that mean the imported vehicle is not the whole one OpenRocket weighed.
 NOT_THE_WHOLE_VEHICLE = ("stages:", "pods are not flown", "cluster configuration", "not flown by sdps yet",

@@ -2,9 +2,9 @@
 OpenRocket stored in them (../shared/validation/openrocket, read at run time: the designs are GPL).
 
 pods-airframes-and-winglets flies two wing pods and a horizontal-stabiliser pod; parallel-booster-staging's
-boosters are a pod set that stays on (they do not separate yet); pods-powered-with-recovery-deployment's
-pods ride its booster stage. The motors of pods are not flown yet: the flights whose configuration lights
-them are shown to fall short by the missing impulse.
+boosters ride on as pods where their configuration has no motor (with motors they separate:
+tests/test_openrocket_staged.py); pods-powered-with-recovery-deployment's pods ride its booster stage, with a
+motor in each where the configuration lights them.
 """
 
 from __future__ import annotations
@@ -121,14 +121,13 @@ def test_pod_designs_apogee_against_openrockets_stored_results():
     for i in range(1, 6):
         ours, theirs, _ = apogee(WINGLETS, i)
         assert ours == pytest.approx(theirs, rel=0.01), (i, ours, theirs)
-    # parallel-booster-staging: simulation 2 lights the sustainer's I115W only, so the boosters are
-    # carried as OpenRocket carries them (never separated: OpenRocket separates them with their
-    # burnt-out E12s only in simulation 1): +0.04 % (1 % asserted). Simulation 1 also lights two E12s in
-    # the boosters, which sdps does not fly yet (named in the notes): 24 % short of OpenRocket's apogee.
-    ours, theirs, _ = apogee("parallel-booster-staging", 2)
+    # parallel-booster-staging, simulation 2: the sustainer's I115W only; the boosters have no motor in this
+    # configuration, so they never reach their separation event (the E12s' ejection) and ride on as pods, as
+    # OpenRocket carries them: +0.04 % (1 % asserted). Simulation 1, with the boosters, is in
+    # tests/test_openrocket_staged.py.
+    ours, theirs, notes = apogee("parallel-booster-staging", 2)
     assert ours == pytest.approx(theirs, rel=0.01)
-    ours, theirs, notes = apogee("parallel-booster-staging", 1)
-    assert ours < 0.85 * theirs and any("motors of pods are not flown" in n for n in notes)
+    assert any("never reaches its separation event" in n for n in notes)
     # pods-powered-with-recovery-deployment, "Unpowered Pods": the two-stage flight with its pods on the
     # booster stage and no motor in them: the sustainer's apogee 1.8 % below OpenRocket's (3 %
     # asserted: the staged flights' differences of tests/test_openrocket_staged.py, at a booster
@@ -136,6 +135,36 @@ def test_pod_designs_apogee_against_openrockets_stored_results():
     ours, theirs, _ = apogee("pods-powered-with-recovery-deployment", 2)
     assert ours == pytest.approx(theirs, rel=0.03)
     assert math.isfinite(ours)
+    # "Sustainer Only" and "BoosterOnly": the booster stage never separates and flies as part of the
+    # vehicle (its pods' A10s lit with the B6 in the second): +0.16 % and -0.03 % (1 % asserted).
+    for i in (3, 4):
+        ours, theirs, notes = apogee("pods-powered-with-recovery-deployment", i)
+        assert ours == pytest.approx(theirs, rel=0.01), (i, ours, theirs)
+        assert any("never separates" in n for n in notes)
+
+
+def test_motors_in_pods_push_off_the_axis_where_openrocket_pushes_along_it():
+    # pods-powered-with-recovery-deployment, "Powered Pods": a B6 on the axis and an A3 in each of two single
+    # pods at +-120 deg on the booster stage. The A3s' thrusts sum to a force off the axis, and sdps flies its
+    # moment about the CG (flight/motor_set.rs): the vehicle, off a 0.15 m rod, pitches to 60 deg and the
+    # sustainer peaks 13 % below OpenRocket's 342.6 m. OpenRocket applies every motor's thrust along the axis
+    # (its steppers sum the thrusts into the axial force; the moments are the aerodynamic ones only): with the
+    # pods' motors moved onto the axis sdps gives OpenRocket's apogee to -0.08 % (1 % asserted), so the
+    # difference is that moment, and the launch mass is OpenRocket's with the pods' motors (0.148 kg).
+    imported = quiet_import("pods-powered-with-recovery-deployment", 1)
+    theirs = 342.565
+    lower = imported.case["stages"][0]
+    assert [m.get("count", 1) for m in lower["motors"]] == [1, 1]
+    assert all(m["radial_offset_m"] > 0 for m in lower["motors"])
+    assert sdps.vehicle.budget(imported.case)["ignition"]["mass_kg"] == pytest.approx(0.148, abs=0.0006)
+    flight = sdps.simulate(imported.case, record=False)
+    assert flight.summary["apogee_agl_m"] < 0.9 * theirs
+    on_axis = copy.deepcopy(imported.case)
+    for m in on_axis["stages"][0]["motors"]:
+        m.update(radial_offset_m=0.0)
+        m.pop("angle_deg", None)
+    flight = sdps.simulate(on_axis, record=False)
+    assert flight.summary["apogee_agl_m"] == pytest.approx(theirs, rel=0.01)
 
 
 def test_a_flipped_nose_cone_weighs_as_its_reversed_profile():

@@ -70,3 +70,26 @@ def test_three_stage_low_power_rocket(simulation):
         # The middle stage within 3 %. The bottom one (the first to separate) tumbles, unstable once dropped, and
         # the two codes fly a tumble differently (docstring): held at 20 %.
         assert a_ours == pytest.approx(a_theirs, rel=0.20 if k == 0 else 0.03)
+
+
+def test_parallel_booster_staging():
+    # Simulation 1: the sustainer's I115W and an E12 in each of the two strap-on boosters lit at launch; the
+    # boosters separate at their E12s' ejection (delay 0: their burnout, 2.44 s) while the I115W burns on to
+    # 3.51 s. The sustainer within 3 % of OpenRocket's apogee (-0.09 %). Each booster flies on alone: both
+    # codes find it unstable once dropped (sdps -0.52 cal) and it tumbles; OpenRocket flies its small-AoA
+    # model for 0.12 s and then its constant tumbling drag, sdps the tumble in 6-DOF (broadside within 0.1 s,
+    # warning "tumbling"), so the booster loses its speed sooner: -3.9 % (330.1 m against 343.6 m; held at 5 %
+    # with this explanation, as three-stage-low-power-rocket's tumbling bottom stage).
+    imported, flight = fly("parallel-booster-staging", 1)
+    assert [s["name"] for s in imported.case["stages"]] == ["booster_set"]
+    assert imported.case["stages"][0]["motor"]["count"] == 2
+    (_, sustainer, _), (_, booster, t_sep) = stored_apogees("parallel-booster-staging", 1)
+    assert flight.summary["apogee_agl_m"] == pytest.approx(sustainer, rel=0.03)
+    separated = next(e["time_s"] for e in flight.events if e["name"] == "separation_booster_set")
+    assert separated == pytest.approx(t_sep, abs=0.01)
+    assert [b.case_name for b in flight.bodies] == ["booster_set_1", "booster_set_2"]
+    for b in flight.bodies:
+        assert b.summary["apogee_agl_m"] == pytest.approx(booster, rel=0.05)
+        assert any(w["code"] == "tumbling" for w in b.summary["warnings"])
+    # The sustainer's I115W burned in the stack and burns out in the upper stage at its own time.
+    assert flight.summary["burnout_time_s"] == pytest.approx(3.514, abs=0.01)

@@ -97,6 +97,36 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
     case["vehicle"] = {"reference_diameter_m": ref_d, "length_m": length, "components": imported.components}
     if imported.pods:
         case["vehicle"]["pods"] = imported.pods
+    pod_of = {mount.path: pod for mount, pod in imported.pod_mounts}
+    # Parallel stages (strap-on boosters) separate when the whole vehicle is flown, else ride as pods.
+    parallel = imported.parallel_stages if stage is None or len(stages) == 1 else []
+    for ps in imported.parallel_stages:
+        if ps not in parallel:
+            notes.append(f"{ps['path']}: a parallel stage, flown as a pod set that stays on (one stage is flown)")
+    boosters: list[dict] = []
+    if parallel:
+        from sdps.openrocket.stages import parallel_stage_entry
+
+        for ps in parallel:
+            entry = parallel_stage_entry(root, ps, sim, 0.0, imported.parachutes, pod_of, notes)
+            if entry is None:
+                imported.motor_mounts.extend(ps["mounts"])
+                for c in imported.components:
+                    if c.get("stage") == ps["name"]:
+                        del c["stage"]
+                for p in imported.parachutes:
+                    if p.get("_stage") == ps["name"]:
+                        del p["_stage"]
+            else:
+                boosters.append(entry)
+    if not staged and not parallel:
+        for ps in imported.parallel_stages:
+            imported.motor_mounts.extend(ps["mounts"])
+            for c in imported.components:
+                c.pop("stage", None)
+            for p in imported.parachutes:
+                p.pop("_stage", None)
+    main_chutes = [p for p in imported.parachutes if "_stage" not in p]
     if staged:
         from sdps.openrocket.stages import stage_name, staged_sections
 
@@ -104,19 +134,37 @@ def import_ork(path: str | Path, simulation: int | str | None = None, motor: str
         names = [stage_name(st.name, taken) for st in stages]
         for i, (c0, c1, *_rest) in enumerate(parts[1:], start=1):
             for c in imported.components[c0:c1]:
-                c["stage"] = names[i]
+                c.setdefault("stage", names[i])
         from sdps.openrocket.stages import clamp_to_stage_front
 
         clamp_to_stage_front(imported.components, names, notes)
-        motor_part, lower = staged_sections(
-            root, stages, [imported.motor_mounts[m0:m1] for (_, _, m0, m1, _, _) in parts],
-            [imported.parachutes[p0:p1] for (*_, p0, p1) in parts], sim, names, notes)
-        parachutes = imported.parachutes[parts[0][4]:parts[0][5]]
-        case["stages"] = lower
+        chutes = [[p for p in imported.parachutes[p0:p1] if "_stage" not in p] for (*_, p0, p1) in parts]
+        motor_part, lower, merged = staged_sections(
+            root, stages, [imported.motor_mounts[m0:m1] for (_, _, m0, m1, _, _) in parts], chutes, sim, names,
+            notes, pods=pod_of)
+        # A stage that never separates is part of the one above it (names[0]: the upper stage).
+        def into(name: str) -> str:
+            while name in merged:
+                name = merged[name]
+            return name
+        for c in imported.components:
+            if c.get("stage") in merged:
+                target = into(c["stage"])
+                if target == names[0]:
+                    del c["stage"]
+                else:
+                    c["stage"] = target
+        parachutes = [p for i, ps in enumerate(chutes) if into(names[i]) == names[0] for p in ps]
+        if boosters:
+            notes.append("parallel stages in a design of axial stages: the boosters are listed to separate first")
+        case["stages"] = boosters + lower
         case["vehicle"].pop("length_m", None)
     else:
-        motor_part = conditions.motor_section(root, imported.motor_mounts, sim, motor, notes)
-        parachutes = imported.parachutes
+        motor_part = conditions.motor_section(root, imported.motor_mounts, sim, motor, notes, pods=pod_of)
+        parachutes = main_chutes
+        if boosters:
+            case["stages"] = boosters
+            case["vehicle"].pop("length_m", None)
     if motor_part is not None:
         case["motor"] = motor_part
     recovery = conditions.recovery_section(parachutes, case.get("motor"), notes,

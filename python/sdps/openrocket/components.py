@@ -51,6 +51,11 @@ class Imported:
     mass_overrides: list = field(default_factory=list)
     #: The pod sets (``[[vehicle.pods]]``): OpenRocket's pod sets and parallel stages.
     pods: list[dict] = field(default_factory=list)
+    #: The motor mounts inside pods: (mount, its pod set's entry of ``pods``).
+    pod_mounts: list[tuple[Placed, dict]] = field(default_factory=list)
+    #: The parallel stages (strap-on boosters): their element, pod set name and motor mounts. Their
+    #: components carry ``stage = <the pod set's name>``, their parachutes ``_stage``.
+    parallel_stages: list[dict] = field(default_factory=list)
 
 
 class _Names:
@@ -190,6 +195,8 @@ class Converter:
         self.pod_names = _Names()
         #: The pod set the components being converted belong to (None: the main body).
         self.pod: str | None = None
+        #: The parallel stage being converted (its pod set's name), None outside one.
+        self.parallel: str | None = None
 
     def add(self, node: Placed, component: dict, note: str = "") -> None:
         points = _enclosing_cluster_points(node)
@@ -206,6 +213,8 @@ class Converter:
 
     def _add_one(self, node: Placed, component: dict, note: str = "") -> None:
         component = {"name": self.names(component.pop("name", node.name)), **component}
+        if self.parallel is not None:
+            component["stage"] = self.parallel
         if self.pod is not None:
             component["pod"] = self.pod
         elif node.tag in ("nosecone", "bodytube", "transition") and not note:
@@ -232,12 +241,16 @@ class Converter:
         else:
             handler(node, None if covers_children else override)
         own_end = len(self.out.components)
-        outer_pod = self.pod
+        outer_pod, outer_parallel = self.pod, self.parallel
         if node.tag in POD_TAGS and node.children:
             self.pod = self.out.pods[-1]["name"]
+            if node.tag == "parallelstage" and self.parallel is None:
+                self.parallel = self.pod
+                self.out.parallel_stages.append({"name": self.pod, "element": node.element, "path": node.path,
+                                                 "mounts": []})
         for child in node.children:
             self.convert(child)
-        self.pod = outer_pod
+        self.pod, self.parallel = outer_pod, outer_parallel
         cd = number(node.element, "overridecd", None, node.path)
         if handler is not None and cd is not None and not isinstance(cd, Auto):
             # OpenRocket's override CD stands for the component's own drag; with "override
@@ -437,14 +450,18 @@ class Converter:
         self._motor_mount(node)
 
     def _motor_mount(self, node: Placed) -> None:
-        """A motor mount of the main body; one in a pod is named in the notes (its motors are not flown)."""
+        """A motor mount: of the main body, of a parallel stage, or of a pod (its motor flies in each pod)."""
         if node.element.find("motormount") is None:
             return
-        if self.pod is None:
+        if self.parallel is not None:
+            self.out.parallel_stages[-1]["mounts"].append(node)
+        elif self.pod is None:
             self.out.motor_mounts.append(node)
         else:
-            self.out.notes.append(f"{node.path}: a motor mount in pod set {self.pod!r}: the motors of pods are "
-                                  "not flown by sdps yet (the pod's structure is)")
+            self.out.motor_mounts.append(node)
+        if self.pod is not None:
+            pod = next(p for p in self.out.pods if p["name"] == self.pod)
+            self.out.pod_mounts.append((node, pod))
 
     _tubecoupler = _innertube
 
@@ -543,6 +560,8 @@ class Converter:
         chute["_event"] = (text(el, "deployevent", "ejection"), float(number(el, "deployaltitude", 0.0, where) or 0),
                            float(number(el, "deploydelay", 0.0, where) or 0), where)
         chute["_element"] = el  # per-configuration deployment (conditions.recovery_section)
+        if self.parallel is not None:
+            chute["_stage"] = self.parallel
         self.out.parachutes.append(chute)
 
     def _streamer(self, node: Placed, override: float | None) -> None:
@@ -561,6 +580,8 @@ class Converter:
         chute["_event"] = (text(el, "deployevent", "ejection"), float(number(el, "deployaltitude", 0.0, where) or 0),
                            float(number(el, "deploydelay", 0.0, where) or 0), where)
         chute["_element"] = el  # per-configuration deployment (conditions.recovery_section)
+        if self.parallel is not None:
+            chute["_stage"] = self.parallel
         self.out.parachutes.append(chute)
 
     # -- fins and protuberances --------------------------------------------------------------------
@@ -746,9 +767,9 @@ class Converter:
         angle = float(number(el, "angleoffset", 0.0, where) or 0.0)
         self.out.pods.append({"name": self.pod_names(node.name), "count": max(count, 1),
                               "radial_offset_m": max(radius_m, 0.0), "angle_deg": angle})
-        if node.tag == "parallelstage":
-            self.out.notes.append(f"{where}: a parallel stage flown as a pod set {self.out.pods[-1]['name']!r} "
-                                  "that stays on the vehicle: it does not separate yet")
+        if node.tag == "parallelstage" and self.parallel is not None:
+            self.out.notes.append(f"{where}: a parallel stage inside parallel stage {self.parallel!r}: flown as a "
+                                  "pod set of it that separates with it")
 
     _parallelstage = _podset
 

@@ -143,13 +143,14 @@ def _delay(motor: ET.Element | None) -> float:
 
 
 def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None, motor_file: str | Path | None,
-                  notes: list[str], staged: bool = False) -> dict | None:
+                  notes: list[str], staged: bool = False, pods: dict[str, dict] | None = None) -> dict | None:
     """The ``[motor]`` section. The core adds the motor's hardware (the curve's loaded mass less its
     propellant) at the motor, as OpenRocket does; a team's curve without masses is an error there.
 
     Every motor mount with a motor in the configuration is flown: the first as ``[motor]``, the others
     (and the further rings of a clustered mount) in ``_more``, the entries of the case's ``[[motors]]``,
-    each lit at the launch plus its mount's ignition delay."""
+    each lit at the launch plus its mount's ignition delay. ``pods``: the pod set of each mount inside one (by
+    its path), whose motor flies in every pod (a ring of the pod set's count on its radius)."""
     config = sim.config_id if sim is not None else next(
         (m.get("configid") for m in root.find("rocket").findall("motorconfiguration") if m.get("default") == "true"),
         None)
@@ -169,7 +170,8 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
         found = [(mounts[0], None)] if mounts else [(None, None)]
     entries = []
     for mount, m in found:
-        entries.extend(_mount_entries(mount, m, motor_file, notes, staged))
+        pod = (pods or {}).get(mount.path) if mount is not None else None
+        entries.extend(_mount_entries(mount, m, motor_file, notes, staged, pod))
     section, more = entries[0], entries[1:]
     if more:
         taken = {"motor"}
@@ -186,8 +188,9 @@ def motor_section(root: ET.Element, mounts: list[Placed], sim: Simulation | None
 
 
 def _mount_entries(mount: Placed | None, m: ET.Element | None, motor_file: str | Path | None, notes: list[str],
-                   staged: bool) -> list[dict]:
-    """The motors of one mount: one entry per ring of its cluster pattern (one for an unclustered mount)."""
+                   staged: bool, pod: dict | None = None) -> list[dict]:
+    """The motors of one mount: one entry per ring of its cluster pattern (one for an unclustered mount); a
+    mount in a pod set: one motor on each pod's axis."""
     mm = mount.element.find("motormount") if mount is not None else None
     overhang = float(number(mm, "overhang", 0.0) or 0.0) if mm is not None else 0.0
     if motor_file is not None:
@@ -223,6 +226,12 @@ def _mount_entries(mount: Placed | None, m: ET.Element | None, motor_file: str |
                "_mount_name": mount.name if mount is not None else "motor"}
     el = mount.element if mount is not None else None
     pattern = (text(el, "clusterconfiguration", "single") or "single") if el is not None else "single"
+    if pod is not None:
+        if pattern != "single":
+            notes.append(f"{mount.path}: cluster {pattern!r} in pod set {pod['name']!r}: one motor on each pod's axis")
+        if pod["count"] > 1 or pod["radial_offset_m"] > 0:
+            section.update(count=pod["count"], radial_offset_m=pod["radial_offset_m"], angle_deg=pod["angle_deg"])
+        return [section]
     if pattern == "single":
         return [section]
     where = mount.path

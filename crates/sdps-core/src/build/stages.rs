@@ -20,7 +20,7 @@ use crate::case::{AeroConfig, Case, MotorConfig, MotorKind, RecoveryConfig};
 use crate::dynamics::models::{MassModel, PropulsionSample};
 use crate::error::{SdpsError, SdpsResult};
 use crate::flight::motor::Motor;
-use crate::flight::motor_set::{MotorOrigin, UPPER_BODY};
+use crate::flight::motor_set::{IgnitionRule, MotorOrigin, MotorSet, SetMotor, UPPER_BODY};
 use crate::flight::staging::{Placement, Separation, SeparationRule, StagedSetup};
 use crate::vehicle::MassProperties;
 
@@ -268,21 +268,21 @@ pub fn stage_cases(case: &Case) -> SdpsResult<StageCases> {
                             names[k]
                         )));
                     }
-                    if c.motor.kind == MotorKind::None {
-                        return Err(SdpsError::Config(format!(
-                            "stages[{k}].motor: stage {:?} has no motor, but the {} motor {:?} lights while it is \
-                             attached: give the stage a motor, or light that one after the separation",
-                            names[k], origin.body, origin.group
-                        )));
-                    }
                     let entry = carried_name(&origin.body, &origin.group);
-                    m.name = Some(entry.clone());
                     if m.ignition_after == IgnitionAfter::Burnout {
                         let of = m.ignition_after_motor.as_deref().unwrap_or("motor");
                         m.ignition_after_motor = Some(carried_name(&origin.body, of));
                     }
-                    c.motors.push(m);
-                    tags.push((entry, origin));
+                    if c.motor.kind == MotorKind::None {
+                        // A stage without a motor of its own: the first carried one is the set's `motor`.
+                        m.name = None;
+                        c.motor = m;
+                        tags.push(("motor".to_string(), origin));
+                    } else {
+                        m.name = Some(entry.clone());
+                        c.motors.push(m);
+                        tags.push((entry, origin));
+                    }
                 }
             }
             Ok((c, tags))
@@ -680,6 +680,18 @@ pub fn staged_setup(case: &Case) -> SdpsResult<StagedSetup> {
         }
         let mut setup = FlightSetup::from_case(stack)?;
         setup.mass = Box::new(mass);
+        // A stack flying only a carried motor flies it as a set, to keep its origin.
+        if let (Some(Motor::Curve(c)), false) = (&setup.motor, cases.carried[k].is_empty()) {
+            setup.motor = Some(Motor::Set(MotorSet::new(vec![SetMotor {
+                label: "motor".into(),
+                group: "motor".into(),
+                motor: c.clone(),
+                rule: IgnitionRule::AtTime,
+                ignition_known: true,
+                never_lit: false,
+                origin: None,
+            }])));
+        }
         if let Some(Motor::Set(set)) = setup.motor.as_mut() {
             for m in &mut set.motors {
                 m.origin = cases.carried[k]

@@ -106,7 +106,7 @@ impl<'a> Runner<'a> {
                 }),
             };
             let sample = match &self.motor {
-                Some(Motor::Hybrid(_)) => e.propulsion.clone(),
+                Some(Motor::Hybrid(_)) => e.propulsion,
                 _ => motor_sample_at(motor.as_ref(), t, motor_states),
             };
             parts.push(staging::DroppedPart {
