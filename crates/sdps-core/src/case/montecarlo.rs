@@ -95,12 +95,13 @@ pub struct FailureConfig {
     /// `motor.no_ignition` (every copy of the stage's `motor`), `motor.early_burnout`,
     /// `motors.<motor>.no_ignition` (one motor of a set, by its label: "motor_2" of a
     /// ring of `motor.count` copies, or a `[[motors]]` name), `recovery.parachutes.<name>`
-    /// (the parachute does not deploy), `stages.<stage>.motor.no_ignition` or
-    /// `stages.<stage>.recovery.parachutes.<name>` (a lower stage's).
+    /// (the parachute does not deploy), `stages.<stage>.motor.no_ignition`,
+    /// `stages.<stage>.motor.early_burnout` or `stages.<stage>.recovery.parachutes.<name>`
+    /// (a lower stage's).
     pub what: String,
     /// Probability that the failure occurs in a flight, 0 to 1.
     pub probability: f64,
-    /// For `motor.early_burnout`: the burn ends at a fraction of its duration drawn
+    /// For `motor.early_burnout` (and a stage's): the burn ends at a fraction of its duration drawn
     /// uniformly from [min_fraction, max_fraction) (default 0 to 1).
     #[serde(default)]
     pub min_fraction: Option<f64>,
@@ -132,6 +133,13 @@ pub enum FailureKind {
     /// A lower stage's motors do not ignite (`stages.<stage>.motor.no_ignition`).
     StageNoIgnition {
         stage: usize,
+    },
+    /// A lower stage's `motor` burns out early (`stages.<stage>.motor.early_burnout`),
+    /// at a fraction of its burn drawn from [min_fraction, max_fraction).
+    StageEarlyBurnout {
+        stage: usize,
+        min_fraction: f64,
+        max_fraction: f64,
     },
 }
 
@@ -287,6 +295,18 @@ fn missing(field: &str, name: &str) -> SdpsError {
 impl FailureConfig {
     /// Checks the probability and names the failure; `parachutes` are the case's parachute names.
     /// `parachutes`: the case's; `stages`: each lower stage's name and parachutes.
+    /// The range of an early burnout's fraction of the burn: 0 <= min < max <= 1.
+    fn fractions(&self, field: &str) -> SdpsResult<(f64, f64)> {
+        let lo = self.min_fraction.unwrap_or(0.0);
+        let hi = self.max_fraction.unwrap_or(1.0);
+        if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo < hi && hi <= 1.0) {
+            return Err(SdpsError::Config(format!(
+                "{field}: min_fraction = {lo}, max_fraction = {hi}: expected 0 <= min_fraction < max_fraction <= 1"
+            )));
+        }
+        Ok((lo, hi))
+    }
+
     pub fn resolve(
         &self,
         field: &str,
@@ -304,7 +324,8 @@ impl FailureConfig {
         let fractions_unused = || -> SdpsResult<()> {
             if self.min_fraction.is_some() || self.max_fraction.is_some() {
                 Err(SdpsError::Config(format!(
-                    "{field}.min_fraction: only used by what = \"motor.early_burnout\""
+                    "{field}.min_fraction: only used by an early burnout (what = \"motor.early_burnout\" or \
+                     \"stages.<stage>.motor.early_burnout\")"
                 )))
             } else {
                 Ok(())
@@ -316,14 +337,7 @@ impl FailureConfig {
                 Ok(FailureKind::NoIgnition)
             }
             "motor.early_burnout" => {
-                let lo = self.min_fraction.unwrap_or(0.0);
-                let hi = self.max_fraction.unwrap_or(1.0);
-                if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo < hi && hi <= 1.0) {
-                    return Err(SdpsError::Config(format!(
-                        "{field}: min_fraction = {lo}, max_fraction = {hi}: expected 0 <= min_fraction < \
-                         max_fraction <= 1"
-                    )));
-                }
+                let (lo, hi) = self.fractions(field)?;
                 Ok(FailureKind::EarlyBurnout {
                     min_fraction: lo,
                     max_fraction: hi,
@@ -353,6 +367,31 @@ impl FailureConfig {
                             "motor.no_ignition: the case has one motor".to_string()
                         },
                     ));
+                }
+                if let Some(stage) = other
+                    .strip_prefix("stages.")
+                    .and_then(|r| r.strip_suffix(".motor.early_burnout"))
+                {
+                    let (lo, hi) = self.fractions(field)?;
+                    return stages
+                        .iter()
+                        .position(|(name, _)| name == stage)
+                        .map(|stage| FailureKind::StageEarlyBurnout {
+                            stage,
+                            min_fraction: lo,
+                            max_fraction: hi,
+                        })
+                        .ok_or_else(|| {
+                            let names: Vec<&str> = stages.iter().map(|(n, _)| n.as_str()).collect();
+                            SdpsError::invalid(
+                                format!("{field}.what"),
+                                format!("\"{other}\""),
+                                format!(
+                                    "stages.<stage>.motor.early_burnout with one of the stages {}",
+                                    names.join(", ")
+                                ),
+                            )
+                        });
                 }
                 if let Some(stage) = other
                     .strip_prefix("stages.")
@@ -425,7 +464,8 @@ impl FailureConfig {
                 Err(SdpsError::Config(format!(
                     "{field}.what = \"{other}\": expected \"motor.no_ignition\", \"motor.early_burnout\", \
                      \"motors.<motor>.no_ignition\", \"recovery.parachutes.<name>\", \
-                     \"stages.<stage>.motor.no_ignition\" or \"stages.<stage>.recovery.parachutes.<name>\""
+                     \"stages.<stage>.motor.no_ignition\", \"stages.<stage>.motor.early_burnout\" or \
+                     \"stages.<stage>.recovery.parachutes.<name>\""
                 )))
             }
         }

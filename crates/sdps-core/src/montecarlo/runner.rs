@@ -57,6 +57,8 @@ pub struct Draw {
     pub failed: Vec<bool>,
     /// Fraction of the burn at which an early burnout happens (None without one).
     pub burn_fraction: Option<f64>,
+    /// The lower stages' early burnouts: (stage index, fraction of the burn).
+    pub stage_burn_fractions: Vec<(usize, f64)>,
 }
 
 /// How a sample ended.
@@ -200,7 +202,7 @@ impl Plan {
                     f.what
                 )));
             }
-            if let FailureKind::StageNoIgnition { stage } = kind {
+            if let FailureKind::StageNoIgnition { stage } | FailureKind::StageEarlyBurnout { stage, .. } = kind {
                 if case.stages[stage].motor.kind == MotorKind::None {
                     return Err(SdpsError::Config(format!(
                         "{field}.what = \"{}\": stage {} has no motor",
@@ -300,17 +302,30 @@ impl Plan {
                 let inputs = dists.iter().map(|d| number(draw(d, &mut rng))).collect();
                 let mut failed = Vec::with_capacity(failures.len());
                 let mut burn_fraction = None;
+                let mut stage_burn_fractions = Vec::new();
                 for (p, kind) in failures {
                     let occurs = uniform01(&mut rng) < *p;
-                    if let FailureKind::EarlyBurnout {
-                        min_fraction,
-                        max_fraction,
-                    } = kind
-                    {
-                        let f = min_fraction + (max_fraction - min_fraction) * uniform01(&mut rng);
-                        if occurs {
-                            burn_fraction = Some(f);
+                    match *kind {
+                        FailureKind::EarlyBurnout {
+                            min_fraction,
+                            max_fraction,
+                        } => {
+                            let f = min_fraction + (max_fraction - min_fraction) * uniform01(&mut rng);
+                            if occurs {
+                                burn_fraction = Some(f);
+                            }
                         }
+                        FailureKind::StageEarlyBurnout {
+                            stage,
+                            min_fraction,
+                            max_fraction,
+                        } => {
+                            let f = min_fraction + (max_fraction - min_fraction) * uniform01(&mut rng);
+                            if occurs {
+                                stage_burn_fractions.push((stage, f));
+                            }
+                        }
+                        _ => {}
                     }
                     failed.push(occurs);
                 }
@@ -318,6 +333,7 @@ impl Plan {
                     inputs,
                     failed,
                     burn_fraction,
+                    stage_burn_fractions,
                 }
             }
             Source::Grid { values } => {
@@ -332,6 +348,7 @@ impl Plan {
                     inputs,
                     failed: Vec::new(),
                     burn_fraction: None,
+                    stage_burn_fractions: Vec::new(),
                 }
             }
         }
@@ -438,7 +455,12 @@ impl Plan {
                             sample.fail_motors(|(b, g, _)| b == name && g == "motor", true, None);
                         }
                     }
+                    FailureKind::StageEarlyBurnout { .. } => {}
                 }
+            }
+            for &(stage, fraction) in &draw.stage_burn_fractions {
+                let name = case.stages[stage].name.as_str();
+                sample.fail_motors(|(b, g, _)| b == name && g == "motor", false, Some(fraction));
             }
             // The upper stage's `motor`, wherever it flies (in a stack that carries it lit).
             sample.fail_motors(

@@ -282,8 +282,13 @@ fn a_parallel_stage_needs_one_motor_on_each_pod() {
 
 /// The summary of a one-sample Monte Carlo of the vehicle with `what` failing for sure.
 fn failed_sample(what: &str) -> sdps_core::flight::Summary {
+    failed_sample_with(what, "")
+}
+
+/// As [`failed_sample`], with more keys of the failure (`extra`: TOML lines).
+fn failed_sample_with(what: &str, extra: &str) -> sdps_core::flight::Summary {
     use sdps_core::montecarlo::{Plan, Status};
-    let fail = format!("[montecarlo]\nsamples = 1\n[[montecarlo.fail]]\nwhat = \"{what}\"\nprobability = 1.0");
+    let fail = format!("[montecarlo]\nsamples = 1\n[[montecarlo.fail]]\nwhat = \"{what}\"\nprobability = 1.0\n{extra}");
     let text = case_text(0.0, "") + &fail;
     let plan = Plan::monte_carlo(&Case::from_toml_str(&text, Path::new(".")).unwrap(), Some(1), None).unwrap();
     let result = plan.run(&[0], 1).unwrap().remove(0);
@@ -319,6 +324,39 @@ fn a_failed_core_or_failed_boosters_fail_in_every_phase_that_flies_them() {
     let v_s = rocket(0.0, m0, CORE_THRUST_N, mdot_core, t_s);
     let v_core = rocket(v_s, mu, CORE_THRUST_N, mdot_core, CORE_BURN_S - t_s);
     let burnout = boosters_failed.burnout_speed_m_s.unwrap();
+    assert!(
+        (burnout - v_core).abs() < 1e-8 * v_core,
+        "burnout speed {burnout} vs {v_core}"
+    );
+}
+
+#[test]
+fn boosters_burning_out_early_separate_early() {
+    // `stages.boosters.motor.early_burnout` at half the burn (the fraction drawn from [0.5, 0.5 + 1e-12)):
+    // the boosters' thrust ends at 1 s, with half their propellant left in them; the stack separates
+    // 0.5 s later, and the core burns on in the upper stage. Its burnout speed by the rocket equation
+    // over the three phases (1e-8 relative, the integrator's tolerance).
+    let mdot_core = CORE_PROPELLANT_KG / CORE_BURN_S;
+    let mdot_booster = BOOSTER_PROPELLANT_KG / BOOSTER_BURN_S;
+    let nominal = build::simulate(&case(0.0, "")).unwrap();
+    let m0 = value(&nominal, 0, "mass_kg");
+    let t_nominal = BOOSTER_BURN_S + SEPARATION_DELAY_S;
+    let i = row_at(&nominal, t_nominal);
+    let tu = value(&nominal, i + 1, "time_s");
+    let mu_nominal = value(&nominal, i + 1, "mass_kg") + mdot_core * (tu - t_nominal);
+    let cut = 0.5 * BOOSTER_BURN_S;
+    let t_s = cut + SEPARATION_DELAY_S;
+    // The upper stage at the early split: the core's propellant burnt for t_s instead of t_nominal.
+    let mu = mu_nominal + mdot_core * (t_nominal - t_s);
+    let (f1, q1) = (CORE_THRUST_N + 2.0 * BOOSTER_THRUST_N, mdot_core + 2.0 * mdot_booster);
+    let v_cut = rocket(0.0, m0, f1, q1, cut);
+    let v_s = rocket(v_cut, m0 - q1 * cut, CORE_THRUST_N, mdot_core, SEPARATION_DELAY_S);
+    let v_core = rocket(v_s, mu, CORE_THRUST_N, mdot_core, CORE_BURN_S - t_s);
+    let s = failed_sample_with(
+        "stages.boosters.motor.early_burnout",
+        "min_fraction = 0.5\nmax_fraction = 0.500000000001",
+    );
+    let burnout = s.burnout_speed_m_s.unwrap();
     assert!(
         (burnout - v_core).abs() < 1e-8 * v_core,
         "burnout speed {burnout} vs {v_core}"
