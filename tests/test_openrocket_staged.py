@@ -93,3 +93,33 @@ def test_parallel_booster_staging():
         assert any(w["code"] == "tumbling" for w in b.summary["warnings"])
     # The sustainer's I115W burned in the stack and burns out in the upper stage at its own time.
     assert flight.summary["burnout_time_s"] == pytest.approx(3.514, abs=0.01)
+
+
+def test_a_clustered_booster_flies_each_motor_of_its_cluster(tmp_path):
+    # two-stage-high-power-rocket with its booster's mount made a "double" cluster (OpenRocket's pattern: two
+    # tubes side by side, ClusterConfiguration): the booster stage flies both motors off the axis (a ring of
+    # two), the stack weighs one loaded motor and one mount tube more, and the doubled thrust flies higher.
+    import xml.etree.ElementTree as ET
+
+    root = read_document(SHARED / "two-stage-high-power-rocket.ork")
+    booster = root.find("rocket/subcomponents").findall("stage")[1]
+    mount = next(t for t in booster.iter("innertube") if t.find("motormount") is not None)
+    mount.find("clusterconfiguration").text = "double"
+    path = tmp_path / "clustered-booster.ork"
+    path.write_bytes(ET.tostring(root))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        single = import_ork(SHARED / "two-stage-high-power-rocket.ork", simulation=1)
+        double = import_ork(path, simulation=1)
+    motor = double.case["stages"][0]["motor"]
+    assert motor["count"] == 2 and motor["radial_offset_m"] > 0
+    assert not any("fly as one" in n for n in double.notes)
+    # The launch mass grows by the second loaded motor (the booster's propellant and hardware lines of the
+    # single design's budget) and the second mount tube (OpenRocket instances the clustered tube): 1e-9 kg.
+    b1, b2 = sdps.vehicle.budget(single.case), sdps.vehicle.budget(double.case)
+    lines = {c["name"]: c["mass_kg"] for c in b1["components"]}
+    extra = lines["propellant"] + lines["motor hardware"] + lines["booster_motor_mount"]
+    assert b2["ignition"]["mass_kg"] - b1["ignition"]["mass_kg"] == pytest.approx(extra, abs=1e-9)
+    f1 = sdps.simulate(single.case, record=False)
+    f2 = sdps.simulate(double.case, record=False)
+    assert f2.summary["apogee_agl_m"] > f1.summary["apogee_agl_m"]

@@ -238,9 +238,6 @@ def _mount_entries(mount: Placed | None, m: ET.Element | None, motor_file: str |
     r = float(number(el, "outerradius", 0.0, where) or 0.0)
     rings = cluster_rings(pattern, r, float(number(el, "clusterscale", 1.0, where) or 1.0),
                           float(number(el, "clusterrotation", 0.0, where) or 0.0), where)
-    if staged:
-        notes.append(f"{where}: cluster {pattern!r} in a staged design: its motors fly as one on the axis")
-        return [section]
     out = []
     for i, (count, radius_m, angle_deg) in enumerate(rings):
         e = dict(section)
