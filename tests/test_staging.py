@@ -165,3 +165,55 @@ def test_the_budget_of_a_staged_vehicle_is_the_stack_at_the_launch(flight):
     sep = next(e for e in flight.events if e["name"] == "separation_booster")
     at = flight.history.index[flight.history["time_s"] == sep["time_s"]][0]
     assert report["burnout"]["mass_kg"] == pytest.approx(flight.history.loc[at, "mass_kg"], rel=1e-9)
+
+
+STRAP_ONS = ROOT / "examples" / "strap-on-boosters.toml"
+
+
+def test_strap_on_boosters_separate_as_one_body_per_pod(tmp_path):
+    # examples/strap-on-boosters.toml: the core's J350W and two H128W boosters lit at the launch, the boosters
+    # separating 0.3 s after their burnout. Each booster is a body of its own, written in bodies/<name>/; they
+    # start at their pods' places, 2 x 0.046 m apart across the core (1e-6 m: the split's geometry), and
+    # each lands under its own parachute at its terminal speed (1 %, as the two-stage example's booster).
+    flight = sdps.simulate(STRAP_ONS)
+    assert [b.case_name for b in flight.bodies] == ["boosters_1", "boosters_2"]
+    sep = next(e["time_s"] for e in flight.events if e["name"] == "separation_boosters")
+    burnout = next(e["time_s"] for e in flight.events if e["name"] == "burnout_motor_1")
+    assert sep == pytest.approx(burnout + 0.3, abs=1e-9)
+    b1, b2 = (b.history.iloc[0] for b in flight.bodies)
+    gap = math.dist((b1["north_m"], b1["east_m"], b1["down_m"]), (b2["north_m"], b2["east_m"], b2["down_m"]))
+    assert gap == pytest.approx(2 * 0.046, abs=1e-6)
+    # The core burns on past the separation: thrust in the upper stage's first row after it.
+    after = flight.history[flight.history["time_s"] > sep].iloc[0]
+    assert after["thrust_n"] > 0
+    for b in flight.bodies:
+        last = b.history.iloc[-1]
+        assert last["phase"] == "under_canopy" and b.summary["end_reason"] == "ground impact"
+        chute = 0.8 * math.pi * 0.45 ** 2 / 4
+        g = gravity(32.990, 0.0, model="j2").magnitude_m_s2
+        v = math.sqrt(2 * last["mass_kg"] * g / (float(atmosphere(1401.0).density_kg_m3) * chute))
+        assert last["v_down_m_s"] == pytest.approx(v, rel=0.01)
+    r = subprocess.run([sys.executable, "-m", "sdps", "run", str(STRAP_ONS), "-o", str(tmp_path / "out")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "boosters_1" in r.stdout and "boosters_2" in r.stdout
+    back = sdps.Flight.load(tmp_path / "out")
+    assert [b.case_name for b in back.bodies] == ["boosters_1", "boosters_2"]
+
+
+def test_a_strap_on_monte_carlo_gives_each_booster_its_landing_columns():
+    import tomllib
+
+    case = tomllib.loads(STRAP_ONS.read_text())
+    case["montecarlo"] = {"samples": 6, "seed": 2, "vary": [
+        {"key": "environment.wind.speed_m_s", "dist": "uniform", "low": 0.0, "high": 6.0}],
+        "fail": [{"what": "stages.boosters.motor.no_ignition", "probability": 0.5}]}
+    t = sdps.monte_carlo(sdps.load_case(case, base_dir=STRAP_ONS.parent), threads=1).table
+    assert (t["status"] == "ok").all()
+    for body in ("boosters_1", "boosters_2"):
+        assert f"{body}.impact_north_m" in t.columns and t[f"{body}.apogee_agl_m"].notna().all()
+    # A sample whose boosters do not light flies lower than one whose boosters do (the core alone lifts them).
+    # (seed 2 fails sample 5 only: the draw is a pure function of the seed and the index.)
+    failed = t["fail.stages.boosters.motor.no_ignition"]
+    assert failed.any() and (~failed).any()
+    assert t.loc[failed, "apogee_agl_m"].max() < t.loc[~failed, "apogee_agl_m"].min()
