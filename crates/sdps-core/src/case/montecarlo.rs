@@ -368,51 +368,29 @@ impl FailureConfig {
                         },
                     ));
                 }
-                if let Some(stage) = other
-                    .strip_prefix("stages.")
-                    .and_then(|r| r.strip_suffix(".motor.early_burnout"))
-                {
+                // stages.<stage>.motor.<failure>: a lower stage's motor, by the stage's name.
+                let stage_of = |suffix: &str| -> Option<SdpsResult<usize>> {
+                    let stage = other.strip_prefix("stages.")?.strip_suffix(suffix)?;
+                    Some(stages.iter().position(|(name, _)| name == stage).ok_or_else(|| {
+                        let names: Vec<&str> = stages.iter().map(|(n, _)| n.as_str()).collect();
+                        SdpsError::invalid(
+                            format!("{field}.what"),
+                            format!("\"{other}\""),
+                            format!("stages.<stage>{suffix} with one of the stages {}", names.join(", ")),
+                        )
+                    }))
+                };
+                if let Some(stage) = stage_of(".motor.early_burnout") {
                     let (lo, hi) = self.fractions(field)?;
-                    return stages
-                        .iter()
-                        .position(|(name, _)| name == stage)
-                        .map(|stage| FailureKind::StageEarlyBurnout {
-                            stage,
-                            min_fraction: lo,
-                            max_fraction: hi,
-                        })
-                        .ok_or_else(|| {
-                            let names: Vec<&str> = stages.iter().map(|(n, _)| n.as_str()).collect();
-                            SdpsError::invalid(
-                                format!("{field}.what"),
-                                format!("\"{other}\""),
-                                format!(
-                                    "stages.<stage>.motor.early_burnout with one of the stages {}",
-                                    names.join(", ")
-                                ),
-                            )
-                        });
+                    return Ok(FailureKind::StageEarlyBurnout {
+                        stage: stage?,
+                        min_fraction: lo,
+                        max_fraction: hi,
+                    });
                 }
-                if let Some(stage) = other
-                    .strip_prefix("stages.")
-                    .and_then(|r| r.strip_suffix(".motor.no_ignition"))
-                {
+                if let Some(stage) = stage_of(".motor.no_ignition") {
                     fractions_unused()?;
-                    return stages
-                        .iter()
-                        .position(|(name, _)| name == stage)
-                        .map(|stage| FailureKind::StageNoIgnition { stage })
-                        .ok_or_else(|| {
-                            let names: Vec<&str> = stages.iter().map(|(n, _)| n.as_str()).collect();
-                            SdpsError::invalid(
-                                format!("{field}.what"),
-                                format!("\"{other}\""),
-                                format!(
-                                    "stages.<stage>.motor.no_ignition with one of the stages {}",
-                                    names.join(", ")
-                                ),
-                            )
-                        });
+                    return Ok(FailureKind::StageNoIgnition { stage: stage? });
                 }
                 if let Some(rest) = other.strip_prefix("stages.") {
                     fractions_unused()?;
