@@ -19,6 +19,7 @@ from sdps import aero, env, vehicle
 from sdps.flight import Case, Flight, case_schema, load_case, simulate
 from sdps.montecarlo import MonteCarloResult, monte_carlo, sweep
 from sdps.motor import StaticFire, static_fire
+from sdps.report.compare import compare
 # Callable packages: sdps.optimize(case) runs a study, sdps.sensitivity(case) a sensitivity analysis.
 from sdps import optimize, sensitivity  # noqa: E402
 
@@ -34,6 +35,7 @@ __all__ = [
     "monte_carlo",
     "sweep",
     "MonteCarloResult",
+    "compare",
     "optimize",
     "sensitivity",
     "static_fire",

@@ -126,16 +126,21 @@ def histogram(table, column: str, xlabel: str, title: str, scale: float = 1.0, u
     return fig if fig is not None else ax.figure
 
 
-def apogee_histogram(table, nominal_m: float | None = None, ax=None):
-    """Histogram of apogee above the pad (the paper's Fig. 8)."""
-    return histogram(table, "apogee_agl_m", "apogee above the pad, km", "Apogee dispersion", scale=1e-3,
-                     unit="km", digits=2, nominal=nominal_m, ax=ax)
+def _named(title: str, case_name: str | None) -> str:
+    return f"{title}\n{case_name}" if case_name else title
 
 
-def landing_distance_histogram(table, nominal_m: float | None = None, ax=None):
-    """Histogram of the landing distance from the pad (the paper's Fig. 9)."""
-    return histogram(table, "impact_distance_m", "landing distance from the pad, km", "Landing distance dispersion",
+def apogee_histogram(table, nominal_m: float | None = None, ax=None, case_name: str | None = None):
+    """Histogram of apogee above the pad (the paper's Fig. 8); ``case_name`` goes under the title."""
+    return histogram(table, "apogee_agl_m", "apogee above the pad, km", _named("Apogee dispersion", case_name),
                      scale=1e-3, unit="km", digits=2, nominal=nominal_m, ax=ax)
+
+
+def landing_distance_histogram(table, nominal_m: float | None = None, ax=None, case_name: str | None = None):
+    """Histogram of the landing distance from the pad (the paper's Fig. 9); ``case_name`` goes under the title."""
+    return histogram(table, "impact_distance_m", "landing distance from the pad, km",
+                     _named("Landing distance dispersion", case_name), scale=1e-3, unit="km", digits=2,
+                     nominal=nominal_m, ax=ax)
 
 
 def _runs(runs) -> list[tuple[str, pd.DataFrame, Mapping]]:
@@ -155,16 +160,19 @@ def _runs(runs) -> list[tuple[str, pd.DataFrame, Mapping]]:
 
 
 def dispersion_map(runs, map: bool = True, tiles: bool = False, wind_m_s: tuple[float, float] | None = None,
-                   nominal: Mapping | None = None, ax=None, title: str = "Impact dispersion"):
+                   nominal: Mapping | None = None, ax=None, title: str = "Impact dispersion", ellipses: bool = True):
     """Impact points and 50/95/99.7 % ellipses of one or more runs over the site map (the paper's Fig. 7).
 
     ``runs``: ``(table, summary)``, ``{label: (table, summary)}`` or ``[(label, table, summary), ...]``;
     the first run's launch site centres the map. ``wind_m_s`` = (north, east) draws a wind arrow;
-    ``nominal`` a nominal flight's summary (its impact point is marked).
+    ``nominal`` a nominal flight's summary (its impact point is marked); ``ellipses=False`` draws
+    the points only (a sweep's members are not a random sample). The default title names the case.
     """
     import matplotlib.pyplot as plt
 
     runs = _runs(runs)
+    if title == "Impact dispersion":
+        title = _named(title, (runs[0][2] or {}).get("case"))
     lat0, lon0 = launch_site(runs[0][2])
     frame = PadFrame(lat0, lon0, 0.0)
     drawn = []
@@ -186,7 +194,7 @@ def dispersion_map(runs, map: bool = True, tiles: bool = False, wind_m_s: tuple[
     boxes_e, boxes_n = [], []
     ellipse_sets = []
     for label, table, summary, n, e, site in drawn:
-        ells = resolve_ellipses(table, summary) if len(n) >= 3 else []
+        ells = resolve_ellipses(table, summary) if len(n) >= 3 and ellipses else []
         if site != (lat0, lon0) and ells:
             ells = dispersion_ellipses(n, e, [x["probability"] for x in ells])
         ellipse_sets.append(ells)
@@ -289,8 +297,13 @@ def body_runs(table, summary: Mapping | None) -> list[tuple[str, pd.DataFrame, d
 
 def save_monte_carlo_plots(table, summary, outdir, formats: Iterable[str] = ("png", "svg"), dpi: int = 100,
                            map: bool = True, tiles: bool = False, nominal: Mapping | None = None,
-                           wind_m_s: tuple[float, float] | None = None, compare: Sequence | None = None) -> list[Path]:
-    """Writes apogee_histogram, landing_distance_histogram and dispersion_map figures; returns the paths."""
+                           wind_m_s: tuple[float, float] | None = None, compare: Sequence | None = None,
+                           case_name: str | None = None) -> list[Path]:
+    """Writes apogee_histogram, landing_distance_histogram and dispersion_map figures; returns the paths.
+
+    Every figure names the case (``case_name``, default the summary's ``case``); the map marks
+    the ``nominal`` flight's landing (its summary) and the wind (``wind_m_s`` = north, east)."""
+    name = case_name if case_name is not None else (summary or {}).get("case")
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     formats = [f.lower().lstrip(".") for f in formats]
@@ -300,10 +313,12 @@ def save_monte_carlo_plots(table, summary, outdir, formats: Iterable[str] = ("pn
     runs = list(compare or []) + bodies
     label = "upper stage" if bodies else ""
     makers = [
-        ("apogee_histogram", lambda: apogee_histogram(table, nom.get("apogee_agl_m"))),
-        ("landing_distance_histogram", lambda: landing_distance_histogram(table, nom.get("impact_distance_m"))),
+        ("apogee_histogram", lambda: apogee_histogram(table, nom.get("apogee_agl_m"), case_name=name)),
+        ("landing_distance_histogram", lambda: landing_distance_histogram(table, nom.get("impact_distance_m"),
+                                                                          case_name=name)),
         ("dispersion_map", lambda: plot_dispersion(table, summary, label=label, compare=runs, map=map, tiles=tiles,
-                                                   nominal=nominal, wind_m_s=wind_m_s)),
+                                                   nominal=nominal, wind_m_s=wind_m_s,
+                                                   title=_named("Impact dispersion", name))),
     ]
     return save_figures(makers, outdir, formats, dpi)
 

@@ -156,16 +156,36 @@ class Flight:
         return path
 
     def plot(self, kind: str = "summary", **kwargs):
-        """A matplotlib Figure: ``"summary"`` (one page), ``"trajectory_3d"``,
-        ``"ground_track"`` (over the site map) or a time plot (``sdps.plots.TIME_PLOTS``:
-        ``"altitude"``, ``"mach"``, ``"alpha_beta"``...)."""
+        """A matplotlib Figure: ``"summary"`` (one page), ``"trajectory_3d"``, ``"trajectory_views"``
+        (two elevations at true scale), ``"ground_track"`` (over the site map) or a time plot
+        (``sdps.plots.TIME_PLOTS``: ``"altitude"``, ``"mach"``, ``"alpha_beta"``...); ``ax=`` draws a
+        one-panel time plot onto a given axis, so that two flights overlay."""
         from sdps import plots
 
         makers = {"summary": plots.summary_figure, "trajectory_3d": plots.trajectory_3d,
-                  "ground_track": plots.ground_track}
+                  "trajectory_views": plots.trajectory_views, "ground_track": plots.ground_track}
         if kind in makers:
             return makers[kind](self, **kwargs)
-        return plots.time_plot(self, kind)
+        return plots.time_plot(self, kind, **kwargs)  # ax=: onto another flight's axis, to overlay
+
+    def _repr_html_(self) -> str:
+        """Jupyter's rich display: the key numbers as a table (sdps.report.notebook)."""
+        from sdps.report.notebook import flight_html_summary
+
+        return flight_html_summary(self)
+
+    def info(self) -> None:
+        """Prints the full text summary (as `sdps run` prints it)."""
+        from sdps.report.html import _flight_text
+
+        print(_flight_text(self))
+
+    def report(self, path: str | os.PathLike, case_toml: str | None = None) -> Path:
+        """Writes the interactive HTML page of the flight (sdps.report.html.flight_report)."""
+        from sdps.report.data import history_wind
+        from sdps.report.html import flight_report
+
+        return flight_report(self, path, case_toml=case_toml, wind=history_wind(self))
 
     def to_kml(self, path: str | os.PathLike) -> Path:
         """Writes the trajectory, events, pad and impact point as KML (Google Earth)."""

@@ -97,6 +97,19 @@ class MonteCarloResult:
         return dispersion_plots.plot_dispersion(self.table, self.summary, label=label or self.summary.get("case", ""),
                                                 compare=others or None, **kwargs)
 
+    def _repr_html_(self) -> str:
+        """Jupyter's rich display: the statistics as a table (sdps.report.notebook)."""
+        from sdps.report.notebook import monte_carlo_html_summary
+
+        return monte_carlo_html_summary(self)
+
+    def report(self, path, nominal=None, case_toml: str | None = None) -> Path:
+        """Writes the interactive HTML page (sdps.report.html); ``nominal``: the nominal Flight."""
+        from sdps.report import html
+
+        write = html.sweep_report if "sets" in self.summary else html.monte_carlo_report
+        return write(self.table, self.summary, path, nominal=nominal, case_toml=case_toml)
+
     def save_plots(self, outdir, formats=("png", "svg"), dpi: int = 100):
         """Writes the Monte Carlo figures (histograms of apogee and landing distance,
         the dispersion map); returns the paths."""

@@ -20,8 +20,8 @@ import numpy as np
 from sdps import _core
 from sdps.geo import PadFrame
 
-__all__ = ["NoDataError", "TIME_PLOTS", "time_plot", "summary_figure", "trajectory_3d", "ground_track",
-           "save_flight_plots", "save_figures", "pad_frame"]
+__all__ = ["NoDataError", "TIME_PLOTS", "time_plot", "summary_figure", "trajectory_3d", "trajectory_views",
+           "ground_track", "save_flight_plots", "save_figures", "pad_frame", "unwrap_deg", "stagger"]
 
 
 class NoDataError(_core.InputError):
@@ -79,15 +79,51 @@ def _events(flight) -> list[dict]:
     return [e for e in (getattr(flight, "events", None) or []) if e.get("time_s") is not None]
 
 
+#: Angles that wrap at ±180 deg (3-2-1 yaw and roll); drawn unwrapped, without full-height jumps.
+WRAPPED_ANGLES = ("yaw_deg", "roll_deg")
+
+
+def unwrap_deg(values) -> np.ndarray:
+    """An angle in degrees made continuous across its ±180 deg wrap (numpy's unwrap, period 360 deg);
+    NaN rows stay NaN and do not break the unwrapping of the rows around them."""
+    y = np.asarray(values, dtype=float).copy()
+    ok = np.isfinite(y)
+    if ok.sum() > 1:
+        y[ok] = np.degrees(np.unwrap(np.radians(y[ok])))
+    return y
+
+
+def stagger(times, span: float, min_gap_fraction: float = 0.06) -> list[int]:
+    """A label level for each time, so that labels closer than ``min_gap_fraction`` of ``span``
+    never share a level (greedy: each label takes the lowest level whose last label is far enough)."""
+    order = sorted(range(len(times)), key=lambda i: times[i])
+    last: list[float] = []
+    out = [0] * len(times)
+    gap = min_gap_fraction * (span if span > 0 else 1.0)
+    for i in order:
+        for level, t_last in enumerate(last):
+            if times[i] - t_last >= gap:
+                last[level] = times[i]
+                out[i] = level
+                break
+        else:
+            last.append(times[i])
+            out[i] = len(last) - 1
+    return out
+
+
 def _mark_events(ax, flight, label: bool, t_max_s: float | None = None) -> None:
-    for ev in _events(flight):
-        if t_max_s is not None and ev["time_s"] > t_max_s:
-            continue
+    events = [ev for ev in _events(flight) if t_max_s is None or ev["time_s"] <= t_max_s]
+    lo, hi = ax.get_xlim() if ax.has_data() else (0.0, 1.0)
+    # Labels of close events (rail exit and burnout of a short motor, apogee and deployment)
+    # step down one label height each instead of overprinting.
+    levels = stagger([ev["time_s"] for ev in events], hi - lo, 0.035)
+    for ev, level in zip(events, levels):
         ax.axvline(ev["time_s"], color="0.45", linewidth=0.7, linestyle="--", zorder=1)
         if label:
             ax.annotate(str(ev["name"]).replace("_", " "), (ev["time_s"], 1.0), xycoords=("data", "axes fraction"),
-                        xytext=(2, -2), textcoords="offset points", rotation=90, fontsize=6.5, va="top",
-                        color="0.3")
+                        xytext=(2, -2 - 9 * level), textcoords="offset points", fontsize=6.5, va="top",
+                        color="0.3", bbox=dict(facecolor="white", alpha=0.7, edgecolor="none", pad=0.5))
 
 
 #: Plots drawn over the whole flight even when a long descent under canopy follows.
@@ -105,12 +141,14 @@ def _ascent_end_s(flight) -> float | None:
     return float(t_max) if t_max < 0.5 * end else None
 
 
-def time_plot(flight, name: str, t_max_s: float | str | None = "auto"):
+def time_plot(flight, name: str, t_max_s: float | str | None = "auto", ax=None):
     """One of :data:`TIME_PLOTS` (e.g. ``"altitude"``) against time, events marked.
 
     ``t_max_s="auto"`` draws the ascent only (to 20 s after the first deployment)
     when a long descent under canopy follows, except for altitude and speed;
-    ``None`` draws the whole flight.
+    ``None`` draws the whole flight. Yaw and roll are drawn unwrapped (continuous
+    through ±180 deg). ``ax``: draw onto this matplotlib axis (a one-panel plot;
+    the lines are named by the case) so that several flights overlay.
     """
     import matplotlib.pyplot as plt
 
@@ -118,6 +156,8 @@ def time_plot(flight, name: str, t_max_s: float | str | None = "auto"):
     if name not in TIME_PLOTS:
         raise _core.InputError(f"time plot {name!r}: expected one of {', '.join(TIME_PLOTS)}")
     title, panels = TIME_PLOTS[name]
+    if ax is not None:
+        return _time_plot_on(ax, flight, name, t_max_s)
     h = flight.history
     if t_max_s == "auto":
         t_max_s = None if name in _WHOLE_FLIGHT else _ascent_end_s(flight)
@@ -134,6 +174,9 @@ def time_plot(flight, name: str, t_max_s: float | str | None = "auto"):
             y = h[column].to_numpy(dtype=float) * scale
             if not np.isfinite(y).any():
                 continue
+            if column in WRAPPED_ANGLES:
+                y = unwrap_deg(y)
+                label += " (unwrapped)"
             ax.plot(t, y, linewidth=1.1, label=label)
             drawn += 1
         if drawn == 0:
@@ -147,6 +190,34 @@ def time_plot(flight, name: str, t_max_s: float | str | None = "auto"):
     axes[0, 0].set_title(_title(flight, title), fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def _time_plot_on(ax, flight, name: str, t_max_s):
+    """A one-panel time plot drawn onto ``ax``, each line named by the flight's case."""
+    title, panels = TIME_PLOTS[name]
+    if len(panels) != 1:
+        raise _core.InputError(f"time plot {name!r} has {len(panels)} panels: ax= takes a one-panel plot "
+                               f"(e.g. altitude, speed, mach, alpha_beta)")
+    h = flight.history
+    if t_max_s == "auto":
+        t_max_s = None if name in _WHOLE_FLIGHT else _ascent_end_s(flight)
+    if t_max_s is not None:
+        h = h[h["time_s"] <= float(t_max_s)]
+    ylabel, series = panels[0]
+    case = getattr(flight, "case_name", "") or flight.summary.get("name", "")
+    for column, label, scale in series:
+        if column not in h or not np.isfinite(h[column].to_numpy(dtype=float)).any():
+            continue
+        y = h[column].to_numpy(dtype=float) * scale
+        if column in WRAPPED_ANGLES:
+            y = unwrap_deg(y)
+        ax.plot(h["time_s"], y, linewidth=1.1, label=f"{label}: {case}" if len(series) > 1 else case)
+    ax.set_ylabel(ylabel)
+    ax.set_xlabel("time, s")
+    ax.grid(True, linewidth=0.3)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    return ax.figure
 
 
 def pad_frame(flight) -> PadFrame:
@@ -325,35 +396,102 @@ def _draw_track(ax, flight):
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
 
 
-def trajectory_3d(flight):
-    """The trajectory in 3-D (km east, north, up of the pad), coloured by phase, with its ground shadow."""
+def trajectory_3d(flight, ax=None, vertical_exaggeration: float = 1.0):
+    """The trajectory in 3-D (km east, north, up of the pad), coloured by phase, with its ground shadow.
+
+    Drawn at true scale (the box's sides as long as the spans they show, times
+    ``vertical_exaggeration`` upward) in an orthographic projection, so that heights and
+    drifts read the same anywhere in the box (a perspective box shortens the far side).
+    ``ax``: a 3-D matplotlib axis to draw onto (another flight's, to overlay them).
+    """
     import matplotlib.pyplot as plt
 
     _require_history(flight)
+    if not vertical_exaggeration > 0:
+        raise _core.InputError(f"vertical_exaggeration = {vertical_exaggeration}: expected a factor > 0")
     h = flight.history
-    fig = plt.figure(figsize=(7.0, 6.0))
-    ax = fig.add_subplot(projection="3d")
+    fig = None
+    if ax is None:
+        fig = plt.figure(figsize=(7.0, 6.5))
+        ax = fig.add_subplot(projection="3d")
     e, n, z = (h[c].to_numpy() / 1e3 for c in ("east_m", "north_m", "altitude_agl_m"))
     ax.plot(e, n, np.zeros_like(z), color="0.6", linewidth=0.8, label="ground track")
+    seen = set()
     for phase, sl in _phase_segments(h):
         ax.plot(e[sl], n[sl], z[sl], color=_PHASE_COLORS.get(phase, "k"), linewidth=1.6,
-                label=phase.replace("_", " "))
-    for ev, row in _event_rows(flight):
+                label=phase.replace("_", " ") if phase not in seen else "_nolegend_")
+        seen.add(phase)
+    rows = _event_rows(flight)
+    levels = stagger([row["altitude_agl_m"] for _, row in rows], max(float(np.nanmax(z)) * 1e3, 1.0), 0.05)
+    for (ev, row), level in zip(rows, levels):
         ax.scatter([row["east_m"] / 1e3], [row["north_m"] / 1e3], [row["altitude_agl_m"] / 1e3], color="k", s=10)
+        # Events at nearly one height (apogee and deployment) take alternate sides.
         ax.text(row["east_m"] / 1e3, row["north_m"] / 1e3, row["altitude_agl_m"] / 1e3,
-                " " + str(ev["name"]).replace("_", " "), fontsize=7)
+                (" " + str(ev["name"]).replace("_", " ")) if level % 2 == 0 else
+                (str(ev["name"]).replace("_", " ") + " "), fontsize=7, ha="left" if level % 2 == 0 else "right")
     ax.scatter([0], [0], [0], marker="^", color="k", s=40, label="pad")
     _draw_bodies(ax, flight, three_d=True)
     ax.set_xlabel("east, km")
     ax.set_ylabel("north, km")
-    ax.set_zlabel("altitude above pad, km")
-    # Equal horizontal scales so the drift reads true; altitude keeps its own scale.
+    exag = f" (× {vertical_exaggeration:g})" if vertical_exaggeration != 1 else ""
+    ax.set_zlabel(f"altitude above pad, km{exag}")
     xlim, ylim = _limits(*_track_extent_km(flight), min_half_km=0.5, pad=0.05)
+    top = max(float(np.nanmax(z)), 0.1) * 1.05
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
-    ax.set_zlim(0, max(float(np.nanmax(z)), 0.1) * 1.05)
+    ax.set_zlim(0, top)
+    ax.set_proj_type("ortho")
+    ax.set_box_aspect((xlim[1] - xlim[0], ylim[1] - ylim[0], top * vertical_exaggeration))
     ax.legend(fontsize=7, loc="upper left")
-    ax.set_title(_title(flight, "Trajectory"), fontsize=10)
+    ax.set_title(_title(flight, "Trajectory (true scale)" if not exag else f"Trajectory, vertical{exag}"),
+                 fontsize=10)
+    if fig is not None:
+        fig.tight_layout()
+    return fig if fig is not None else ax.figure
+
+
+def trajectory_views(flight):
+    """The trajectory in two orthogonal elevations at true scale: altitude against east (seen
+    from the south) and against north (seen from the east), each with the events, the pad and
+    the landing point; heights and drifts read directly off the equal axes."""
+    import matplotlib.pyplot as plt
+
+    _require_history(flight)
+    h = flight.history
+    e, n, z = (h[c].to_numpy() / 1e3 for c in ("east_m", "north_m", "altitude_agl_m"))
+    top = max(float(np.nanmax(z)), 0.1) * 1.05
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 6.0), sharey=True)
+    for ax, x, label, key in ((axes[0], e, "east of pad, km", "east_m"), (axes[1], n, "north of pad, km", "north_m")):
+        seen = set()
+        for phase, sl in _phase_segments(h):
+            ax.plot(x[sl], z[sl], color=_PHASE_COLORS.get(phase, "k"), linewidth=1.6,
+                    label=phase.replace("_", " ") if phase not in seen else "_nolegend_")
+            seen.add(phase)
+        rows = _event_rows(flight)
+        levels = stagger([row["altitude_agl_m"] for _, row in rows], top * 1e3, 0.04)
+        for (ev, row), level in zip(rows, levels):
+            ax.plot(row[key] / 1e3, row["altitude_agl_m"] / 1e3, marker="o", markersize=3.5, color="k")
+            ax.annotate(str(ev["name"]).replace("_", " "), (row[key] / 1e3, row["altitude_agl_m"] / 1e3),
+                        xytext=(5 if level % 2 == 0 else -5, -3 - 8 * (level // 2)), textcoords="offset points",
+                        fontsize=7, ha="left" if level % 2 == 0 else "right",
+                        bbox=dict(facecolor="white", alpha=0.7, edgecolor="none", pad=0.5))
+        for b_k, b in enumerate(_bodies(flight)):
+            ax.plot(b.history[key] / 1e3, b.history["altitude_agl_m"] / 1e3, linestyle="--", linewidth=1.2,
+                    color=_BODY_COLORS[b_k % len(_BODY_COLORS)], label=f"{_body_name(b)} (dropped)")
+        ax.plot(0, 0, marker="^", color="k", markersize=8, linestyle="none", label="pad")
+        s = flight.summary
+        if s.get("impact_north_m") is not None:
+            ax.plot(s["impact_" + key.split("_")[0] + "_m"] / 1e3, 0.0, marker="X", color="#c01c28", markersize=9,
+                    linestyle="none", label="landing")
+        ax.set_xlabel(label)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_ylim(0, top)
+        ax.grid(True, linewidth=0.3)
+    axes[0].set_ylabel("altitude above pad, km")
+    axes[0].set_title("seen from the south", fontsize=9)
+    axes[1].set_title("seen from the east", fontsize=9)
+    axes[1].legend(fontsize=7, loc="upper right")
+    fig.suptitle(_title(flight, "Trajectory, two elevations at true scale").replace("\n", ": "), fontsize=11)
     fig.tight_layout()
     return fig
 
@@ -436,6 +574,7 @@ def save_flight_plots(flight, outdir, formats: Iterable[str] = ("png", "svg"), d
             raise _core.InputError(f"figure format {f!r}: expected png, svg or pdf")
     figures = [(name, lambda name=name: time_plot(flight, name)) for name in TIME_PLOTS]
     figures += [("summary", lambda: summary_figure(flight, map=map)), ("trajectory_3d", lambda: trajectory_3d(flight)),
+                ("trajectory_views", lambda: trajectory_views(flight)),
                 ("ground_track", lambda: ground_track(flight, map=map, tiles=tiles))]
     return save_figures(figures, outdir, formats, dpi)
 

@@ -24,7 +24,11 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=None, help="worker processes of --scheduler local")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--plots", action="store_true",
-                   help="also write the dispersion figures (histograms, impact map with ellipses) to OUTDIR/plots")
+                   help="also write the dispersion figures (histograms, impact map with ellipses, the nominal "
+                        "landing and the wind) to OUTDIR/plots, and the ellipses as KML and GeoJSON")
+    from sdps.commands.report import add_report_options
+
+    add_report_options(p)
 
 
 def register(sub) -> None:
@@ -84,8 +88,24 @@ def run(args: argparse.Namespace) -> int:
                               resume=args.resume, overwrite=args.overwrite, chunk_size=args.chunk_size,
                               workers=args.workers, progress=not args.no_progress)
     print(format_summary(result.summary))
+    return finish(args, result)
+
+
+def finish(args: argparse.Namespace, result) -> int:
+    """After a Monte Carlo or a sweep: the case beside the results, then the figures and the report asked for."""
+    import sdps
+    from sdps.report.data import save_case
+
     files = list(result.files)
-    if getattr(args, "plots", False) and result.output is not None:
-        files += result.save_plots(Path(result.output) / "plots")
+    if result.output is not None:
+        files += save_case(args.case, sdps.load_case(args.case), Path(result.output))
+        if getattr(args, "plots", False):
+            from sdps.commands.plot import write_run_plots
+
+            files += write_run_plots(Path(result.output), formats=("png", "svg"), dpi=100)
     print("\nwrote " + ", ".join(str(p) for p in files))
+    if getattr(args, "report", False) and result.output is not None:
+        from sdps.commands import report
+
+        report.write(Path(result.output), args)
     return 0

@@ -22,6 +22,9 @@ def register(sub) -> None:
                    help="also write figures (OUTDIR/plots/), trajectory.kml and trajectory.geojson")
     add_import_options(p)
     plot.add_figure_options(p)
+    from sdps.commands.report import add_report_options
+
+    add_report_options(p)
     p.set_defaults(func=main)
 
 
@@ -104,7 +107,10 @@ def main(args: argparse.Namespace) -> int:
         plot.formats(args.format)  # a bad option is reported before the flight, not after
         if args.no_files:
             raise sdps.InputError("--plots writes files: it cannot go with --no-files")
-    flight = sdps.simulate(load(args))
+    if getattr(args, "report", False) and args.no_files:
+        raise sdps.InputError("--report writes a file: it cannot go with --no-files")
+    case = sdps.load_case(load(args))
+    flight = sdps.simulate(case)
     print(summary_table(flight.summary, flight.events))
     for line in body_lines(flight):
         print(line)
@@ -114,8 +120,16 @@ def main(args: argparse.Namespace) -> int:
     if not args.no_files:
         outdir = output_dir(args.case, args.output)
         paths = write_results(flight, outdir)
+        # The case beside its results: the report shows it, and the folder documents the run.
+        from sdps.report.data import save_case
+
+        paths += save_case(args.case, case, outdir)
         print("\nwrote " + ", ".join(str(p) for p in paths))
         if args.plots:
             extra = plot.write_outputs(flight, outdir, args)
             print(f"wrote {len(extra)} figure and map files in {outdir}")
+        if getattr(args, "report", False):
+            from sdps.commands import report
+
+            report.write(outdir, args)
     return 1 if flight.failed else 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from sdps.commands.montecarlo import add_run_options, output_dir, resume_command
+from sdps.commands.montecarlo import add_run_options, finish, output_dir, resume_command
 from sdps.dispersion import format_summary
 
 
@@ -41,5 +41,4 @@ def run(args: argparse.Namespace) -> int:
     print(result.table[cols].to_string(index=False, float_format=lambda v: f"{v:,.2f}"))
     print()
     print(format_summary(result.summary))
-    print("\nwrote " + ", ".join(str(p) for p in result.files))
-    return 0
+    return finish(args, result)
