@@ -144,7 +144,7 @@ def test_sdps_run_with_plots(tmp_path):
     case = EXAMPLES / "validation-vehicle.toml"
     assert main(["run", str(case), "-o", str(out), "--plots", "--format", "png", "--dpi", "40"]) == 0
     pngs = sorted((out / "plots").glob("*.png"))
-    assert {p.stem for p in pngs} == set(TIME_PLOTS) | {"summary", "trajectory_3d", "ground_track"}
+    assert {p.stem for p in pngs} == set(TIME_PLOTS) | {"summary", "trajectory_3d", "trajectory_views", "ground_track"}
     for p in pngs:
         _png_ok(p, min_px=150)
     assert (out / "trajectory.kml").is_file() and (out / "trajectory.geojson").is_file()
