@@ -391,8 +391,12 @@ def _draw_track(ax, flight):
                 linestyle="none", zorder=5, label=f"impact, {s.get('impact_distance_m', 0) / 1e3:.2f} km")
     ax.plot([], [])
     _draw_bodies(ax, flight)
-    wn, we = float(h["wind_north_m_s"].iloc[0]), float(h["wind_east_m_s"].iloc[0])
-    _wind_arrow(ax, wn, we, "surface wind")
+    # The wind met at 10 m above the pad (the meteorological surface wind, the height a power-law
+    # case states its speed at), not the first row's: there the CG is a metre up, under the profile.
+    up = h[h["altitude_agl_m"] >= 10.0]
+    row = up.iloc[0] if len(up) else h.iloc[0]
+    _wind_arrow(ax, float(row["wind_north_m_s"]), float(row["wind_east_m_s"]),
+                "wind at 10 m" if len(up) else "surface wind")
     ax.legend(fontsize=7, loc="lower left", framealpha=0.85)
 
 

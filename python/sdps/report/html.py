@@ -53,7 +53,8 @@ _JS = """
     Plotly.newPlot(id, fig.data, fig.layout, config).then(() => {
       timings.plots_ms[id] = performance.now() - t0; resolve(); }, reject);
   }, 0));
-  const entries = Object.entries(figs);
+  // The 3-D scenes last: in software WebGL they take seconds, and the 2-D plots need not wait.
+  const entries = Object.entries(figs).sort((a, b) => a[0].endsWith('3d') - b[0].endsWith('3d'));
   const jobs = [entries.reduce((chain, entry) => chain.then(() => draw(entry)), Promise.resolve())];
   const exag = document.getElementById('sdps-exaggeration');
   if (exag) {
