@@ -185,6 +185,10 @@ def folder_kind(folder: Path) -> str:
     if (folder / "summary.json").is_file() and ((folder / "trajectory.parquet").is_file()
                                                  or (folder / "trajectory.csv").is_file()):
         return "flight"
+    months = sorted(d.name for d in folder.glob("month-*") if (d / "flights.parquet").is_file())
+    if months:
+        raise InputError(f"{str(folder)!r} is a monthly study (sdps montecarlo --months): expected one month's "
+                         f"folder, e.g. {str(folder / months[0])!r}")
     raise InputError(f"{str(folder)!r} is not an sdps results folder: expected trajectory.parquet and summary.json "
                      f"(sdps run) or flights.parquet and summary.json (sdps montecarlo, sdps sweep)")
 

@@ -214,10 +214,15 @@ def trajectory_3d(flight, frame: PadFrame, impacts: tuple[np.ndarray, np.ndarray
         seen.add(phase)
     evs = _events_at(flight, flight.history)
     if evs:
+        # Events at nearly one height (apogee and a deployment a second later) take alternate
+        # sides and heights of their marker, so their labels do not overprint.
+        levels = stagger([v[4] for v in evs], max(float(np.nanmax(z)) * 1e3, 1.0), 0.04)
+        sides = ["middle right", "middle left", "top right", "bottom left", "top left", "bottom right"]
         data.append({"type": "scatter3d", "mode": "markers+text", "name": "events",
                      "x": [round(v[2] / 1e3, 5) for v in evs], "y": [round(v[3] / 1e3, 5) for v in evs],
                      "z": [round(v[4] / 1e3, 5) for v in evs], "text": [v[0] for v in evs],
-                     "customdata": [round(v[1], 3) for v in evs], "textposition": "middle right",
+                     "customdata": [round(v[1], 3) for v in evs],
+                     "textposition": [sides[lv % len(sides)] for lv in levels],
                      "textfont": {"size": 10}, "marker": {"size": 4, "color": "#000000"},
                      "hovertemplate": "%{text}<br>t = %{customdata:.2f} s<br>altitude %{z:.3f} km AGL<extra></extra>"})
     data.append({"type": "scatter3d", "mode": "markers", "name": "pad", "x": [0.0], "y": [0.0], "z": [0.0],
@@ -311,16 +316,30 @@ def time_plots(flight, max_rows: int = MAX_ROWS, panels=TIME_PANELS) -> dict:
                          "hovertemplate": f"{label}: %{{y:.4~g}} {unit}<extra></extra>"})
     bottom = "y" if n == 1 else f"y{n}"
     layout["xaxis"] = {"anchor": bottom, "title": {"text": "time, s"}, "showspikes": True, "spikemode": "across",
-                       "spikesnap": "cursor", "spikethickness": 1, "spikecolor": "#555555", "spikedash": "solid"}
-    levels = stagger([e[1] for e in _events_at(flight, flight.history)],
-                     float(t[-1] - t[0]) if len(t) > 1 else 1.0)
-    for (name, when, *_), level in zip(_events_at(flight, flight.history), levels):
+                       "spikesnap": "cursor", "spikethickness": 1, "spikecolor": "#555555", "spikedash": "solid",
+                       "hoverformat": ".2f"}
+    layout["annotations"], layout["shapes"] = annotations, shapes
+    from sdps.plots import _ascent_end_s
+
+    ascent = _ascent_end_s(flight)
+    span = ((ascent if ascent is not None else float(t[-1])) - float(t[0])) if len(t) > 1 else 1.0
+    evs = _events_at(flight, flight.history)
+    # Labels closer than 8 % of the opening view step up one line each (stagger), above the panels.
+    levels = stagger([e[1] for e in evs], span, 0.08)
+    for (name, when, *_), level in zip(evs, levels):
         shapes.append({"type": "line", "xref": "x", "yref": "paper", "x0": when, "x1": when, "y0": 0, "y1": 1,
                        "line": {"color": "#777777", "width": 1, "dash": "dash"}})
-        annotations.append({"text": name, "x": when, "xref": "x", "yref": "paper", "y": 1.0 + 0.012 * (level + 1),
-                            "showarrow": False, "font": {"size": 9, "color": "#444444"}, "xanchor": "left"})
-    layout["annotations"], layout["shapes"] = annotations, shapes
-    layout["margin"]["t"] = 50 + 14 * (max(levels) + 1 if levels else 0)
+        annotations.append({"text": name, "x": when, "xref": "x", "yref": "paper", "y": 1.0, "yanchor": "bottom",
+                            "yshift": 2 + 13 * level, "showarrow": False, "font": {"size": 9, "color": "#444444"},
+                            "xanchor": "left"})
+    layout["margin"]["t"] = 40 + 13 * (max(levels) + 1 if levels else 0)
+    layout["title"].update({"y": 0.995, "yref": "container", "yanchor": "top", "x": 0.0, "xanchor": "left"})
+    if ascent is not None:
+        # A long descent under canopy follows: open on the ascent (as the static plots do);
+        # double-click shows the whole flight.
+        layout["xaxis"]["range"] = [float(t[0]), ascent]
+        layout["title"]["text"] = (f"Time plots: the ascent, to t = {ascent:.0f} s (double-click: the whole "
+                                   f"flight; drag to zoom; one time axis)")
     return {"data": data, "layout": layout}
 
 
@@ -404,7 +423,8 @@ def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict
                          "hovertemplate": "t = %{customdata:.1f} s<br>east %{x:.3f} km<br>north %{y:.3f} km"
                                           "<extra></extra>"})
             seen.add(phase)
-        evs = _events_at(flight, flight.history)
+        # The impact is the landing marker's; the other events are labelled on alternate sides.
+        evs = [v for v in _events_at(flight, flight.history) if v[0] != "impact"]
         if evs:
             data.append({"type": "scatter", "mode": "markers+text", "name": "events",
                          "x": [round(v[2] / 1e3, 5) for v in evs], "y": [round(v[3] / 1e3, 5) for v in evs],
