@@ -108,6 +108,7 @@ def site_outlines(frame: PadFrame, half_width_m: float, half_height_m: float):
         south, north, west, east = maps._latlon_box(frame, half_width_m, half_height_m)
         res = maps._pick_resolution(2.0 * max(half_width_m, half_height_m))
         coast = maps._clip(maps.boundaries("gshhs", south, north, west, east, res), west, south, east, north, True)
+        maps.note_coarse_coast(coast, res, 2.0 * max(half_width_m, half_height_m), (west, south, east, north))
     except (maps.MapDataError, ImportError):
         return [], [], [], "none"
     land, lakes = [], []
