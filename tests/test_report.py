@@ -360,3 +360,28 @@ def test_coarse_coast_note_only_where_a_shore_is_in_view():
         F.site_outlines(PadFrame(*OVERBERG), 6e3, 6e3)
     notes = [str(w.message) for w in caught if "wants the GSHHS" in str(w.message)]
     assert len(notes) == 1 and "sdps[hires]" in notes[0]
+
+
+def test_staged_monte_carlo_map_has_each_stage(tmp_path):
+    # A dropped stage's landing columns (<stage>.impact_*) join the map with their own ellipses,
+    # whose semi-axes are sdps.ellipses' of the stage's points (an independent call here).
+    from sdps.ellipses import dispersion_ellipses
+    from sdps.report import html
+
+    table, summary = synthetic_monte_carlo(n=300)
+    table["status"] = np.where(table["failed"], "failed", "ok")
+    booster, _ = synthetic_monte_carlo(n=300, center=(-2000.0, 500.0), seed=9, failed_fraction=0.0)
+    for c in ("impact_north_m", "impact_east_m", "impact_latitude_deg", "impact_longitude_deg", "impact_distance_m"):
+        table[f"booster.{c}"] = booster[c]
+    table["failed"] = False  # body_runs keeps status; the stage's points are all finite
+    path = html.monte_carlo_report(table, summary, tmp_path / "r.html")
+    figs = json.loads(path.read_text().split('id="sdps-figures">')[1].split("</script>")[0])
+    traces = {t["name"]: t for t in figs["plot-map"]["data"]}
+    assert len(traces["booster landings (300)"]["x"]) == 300
+    ref = dispersion_ellipses(booster["impact_north_m"], booster["impact_east_m"], [0.95])[0]
+    ring = traces["booster: 95 % ellipse"]
+    # The drawn ring's half-extent along its major axis is the semi-major axis (to the 5 digits written).
+    e, n = np.asarray(ring["x"]) * 1e3, np.asarray(ring["y"]) * 1e3
+    az = math.radians(ref["orientation_deg"])
+    along = (n - ref["center_north_m"]) * math.cos(az) + (e - ref["center_east_m"]) * math.sin(az)
+    assert along.max() == pytest.approx(ref["semi_major_m"], rel=1e-3)

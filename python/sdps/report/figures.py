@@ -362,12 +362,13 @@ def _wind_annotation(wind: dict | None) -> list[dict]:
 
 def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict] = (), nominal: dict | None = None,
              wind: dict | None = None, zones: Sequence[dict] = (), title: str = "Ground track",
-             members: Sequence[dict] = (), max_rows: int = MAX_ROWS) -> dict:
+             members: Sequence[dict] = (), max_rows: int = MAX_ROWS, stages: Sequence[tuple] = ()) -> dict:
     """The map around the pad (km east/north, equal scale): land, lakes, borders, the ground
     track by phase with its events, the landing point; for a Monte Carlo the ``impacts``
     ((east_m, north_m, hover text) arrays), their ``ellipses`` (:mod:`sdps.ellipses` form),
     the ``nominal`` landing (a summary), the case's ``wind`` and range-safety ``zones``
-    (``{"name", "east_m", "north_m"}`` outlines)."""
+    (``{"name", "east_m", "north_m"}`` outlines); ``stages``: a staged vehicle's dropped stages
+    as ``(name, (east_m, north_m), ellipses)``, each in a colour of its own."""
     from sdps.ellipses import ellipse_boundary
 
     es, ns, data = [np.zeros(1)], [np.zeros(1)], []
@@ -385,6 +386,13 @@ def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict
         bounds.append((be / 1e3, bn / 1e3, el))
         es.append(be / 1e3)
         ns.append(bn / 1e3)
+    for _name, (se, sn), sells in stages:
+        es.append(np.asarray(se, float) / 1e3)
+        ns.append(np.asarray(sn, float) / 1e3)
+        for el in sells:
+            bn, be = ellipse_boundary(el)
+            es.append(be / 1e3)
+            ns.append(bn / 1e3)
     for m in members:
         es.append(np.asarray([m["east_m"] / 1e3]))
         ns.append(np.asarray([m["north_m"] / 1e3]))
@@ -451,6 +459,18 @@ def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict
                      "name": f"{100 * p:g} % ellipse, {el['semi_major_m'] / 1e3:.2f} x {el['semi_minor_m'] / 1e3:.2f} km",
                      "hovertemplate": f"{100 * p:g} % ellipse: semi-axes {el['semi_major_m']:,.0f} x "
                                       f"{el['semi_minor_m']:,.0f} m<extra></extra>"})
+    for k, (name, (se, sn), sells) in enumerate(stages):
+        color = RUN_COLORS[(k + 1) % len(RUN_COLORS)]
+        data.append({"type": "scattergl" if len(se) > 2000 else "scatter", "mode": "markers",
+                     "x": rounded(np.asarray(se) / 1e3, 5), "y": rounded(np.asarray(sn) / 1e3, 5),
+                     "name": f"{name} landings ({len(se)})", "marker": {"size": 5, "color": color, "opacity": 0.55},
+                     "hovertemplate": f"east %{{x:.3f}} km<br>north %{{y:.3f}} km<extra>{name}</extra>"})
+        for el in sells:
+            bn, be = ellipse_boundary(el)
+            p = round(float(el["probability"]), 3)
+            data.append({"type": "scatter", "mode": "lines", "x": rounded(be / 1e3), "y": rounded(bn / 1e3),
+                         "line": {"color": color, "width": 1.8, "dash": ELLIPSE_DASH.get(p, "dashdot")},
+                         "name": f"{name}: {100 * p:g} % ellipse"})
     if members:
         data.append({"type": "scatter", "mode": "markers+text", "name": "sweep members",
                      "x": [round(m["east_m"] / 1e3, 5) for m in members],

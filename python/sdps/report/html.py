@@ -209,6 +209,21 @@ def _ellipses(table, summary):
         return []
 
 
+def _stages(table, summary) -> list[tuple]:
+    """A staged Monte Carlo's dropped stages: (name, (east_m, north_m), ellipses) each."""
+    from sdps.dispersion_plots import body_runs
+
+    out = []
+    for name, t, s in body_runs(table, summary):
+        try:
+            e, n = _impacts(t, hover=False)
+        except Exception:  # noqa: BLE001 - a stage without impact columns is left out
+            continue
+        if len(e):
+            out.append((name, (e, n), _ellipses(t, s)))
+    return out
+
+
 def monte_carlo_report(table, summary: dict, path, nominal=None, case_toml: str | None = None,
                        wind: dict | None = None, zones: Sequence[dict] = ()) -> Path:
     """Writes the page of a Monte Carlo: summary, impact map with 50/95/99.7 % ellipses, the
@@ -224,7 +239,7 @@ def monte_carlo_report(table, summary: dict, path, nominal=None, case_toml: str 
     impacts = _impacts(table)
     figures["plot-map"] = F.site_map(frame, flight=nominal, impacts=impacts, ellipses=_ellipses(table, summary),
                                      nominal=nominal.summary if nominal is not None else None, wind=wind,
-                                     zones=zones, title=f"Landing dispersion: {name}")
+                                     zones=zones, title=f"Landing dispersion: {name}", stages=_stages(table, summary))
     note = "" if nominal is not None else ('<p class="note">No nominal flight: the folder does not hold its case '
                                            "(give <code>--case</code>).</p>")
     sections.append(("map", "Landing dispersion", _plot_div("plot-map") + note))
