@@ -234,10 +234,11 @@ def test_hover_reports_values_with_units(flight_page, flight):
     shown = float(text.split("above pad: ")[1].split(" km")[0])
     h = flight.history
     expected = float(np.interp(hovered, h["time_s"], h["altitude_agl_m"])) / 1e3
-    # The page shows 4 significant digits of rows thinned to 2,000: half a unit of the 4th digit
-    # plus the altitude change over one thinned interval at the descent rate (about 10 m/s).
-    step_s = (h["time_s"].iloc[-1] - h["time_s"].iloc[0]) / 2000
-    assert abs(shown - expected) <= 0.5 * 10 ** (math.floor(math.log10(abs(expected))) - 3) + 0.01 * step_s + 1e-3
+    # The hovered point is one of the rows kept by the thinning, i.e. a history row (its time is
+    # the hover's x), so the value differs from the history's only by the 4 significant digits
+    # shown (half a unit of the 4th) and the 5 digits the page stores (half a unit of the 5th).
+    digit = 10 ** (math.floor(math.log10(abs(expected))) - 3)
+    assert abs(shown - expected) <= 0.5 * digit + 0.05 * digit + 1e-12
 
 
 def test_3d_true_scale_and_exaggeration(flight_page, flight):
