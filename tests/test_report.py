@@ -385,3 +385,18 @@ def test_staged_monte_carlo_map_has_each_stage(tmp_path):
     az = math.radians(ref["orientation_deg"])
     along = (n - ref["center_north_m"]) * math.cos(az) + (e - ref["center_east_m"]) * math.sin(az)
     assert along.max() == pytest.approx(ref["semi_major_m"], rel=1e-3)
+
+
+def test_staged_flight_report_draws_every_body(tmp_path):
+    from sdps.report import html
+
+    flight = sdps.simulate(EXAMPLES / "two-stage-validation-vehicle.toml")
+    assert flight.bodies, "the example is no longer staged"
+    path = html.flight_report(flight, tmp_path / "r.html")
+    figs = json.loads(path.read_text().split('id="sdps-figures">')[1].split("</script>")[0])
+    for body in flight.bodies:
+        for key in ("plot-map", "plot-3d"):
+            names = [t["name"] for t in figs[key]["data"]]
+            assert f"{body.case_name} (dropped)" in names, (key, names)
+        landing = [t for t in figs["plot-map"]["data"] if t["name"].startswith(f"{body.case_name} landing")][0]
+        assert landing["x"][0] == pytest.approx(body.summary["impact_east_m"] / 1e3, rel=1e-12)

@@ -377,6 +377,10 @@ def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict
         h = thinned(flight, max_rows)
         es.append(h["east_m"].to_numpy(dtype=float) / 1e3)
         ns.append(h["north_m"].to_numpy(dtype=float) / 1e3)
+        for b in getattr(flight, "bodies", None) or []:
+            if len(getattr(b, "history", [])):
+                es.append(b.history["east_m"].to_numpy(dtype=float) / 1e3)
+                ns.append(b.history["north_m"].to_numpy(dtype=float) / 1e3)
     if impacts is not None and len(impacts[0]):
         es.append(np.asarray(impacts[0], float) / 1e3)
         ns.append(np.asarray(impacts[1], float) / 1e3)
@@ -441,6 +445,20 @@ def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict
                          "marker": {"size": 6, "color": "#000"}, "textfont": {"size": 10},
                          "customdata": [round(v[1], 2) for v in evs],
                          "hovertemplate": "%{text} at t = %{customdata} s<extra></extra>"})
+    for k, b in enumerate(b for b in (getattr(flight, "bodies", None) or []) if len(getattr(b, "history", []))):
+        # A staged flight's dropped stages: each track from its separation, dashed, and its landing.
+        bh, name = thinned(b, max_rows), str(getattr(b, "case_name", "") or "stage")
+        color = RUN_COLORS[(k + 2) % len(RUN_COLORS)]
+        data.append({"type": "scatter", "mode": "lines", "x": rounded(bh["east_m"] / 1e3),
+                     "y": rounded(bh["north_m"] / 1e3), "line": {"color": color, "width": 2, "dash": "dash"},
+                     "name": f"{name} (dropped)", "hovertemplate": f"east %{{x:.3f}} km<br>north %{{y:.3f}} km"
+                                                                   f"<extra>{name}</extra>"})
+        bs = b.summary
+        if bs.get("impact_north_m") is not None:
+            data.append({"type": "scatter", "mode": "markers", "x": [bs["impact_east_m"] / 1e3],
+                         "y": [bs["impact_north_m"] / 1e3], "name": f"{name} landing, "
+                                                                    f"{bs.get('impact_distance_m', 0) / 1e3:.2f} km",
+                         "marker": {"symbol": "x", "size": 11, "color": color}})
     if impacts is not None and len(impacts[0]):
         kind = "scattergl" if len(impacts[0]) > 2000 else "scatter"
         trace = {"type": kind, "mode": "markers", "x": rounded(np.asarray(impacts[0]) / 1e3, 5),
