@@ -508,10 +508,13 @@ def site_map(frame: PadFrame, flight=None, impacts=None, ellipses: Sequence[dict
                      "marker": {"symbol": "x", "size": 13, "color": "#c01c28", "line": {"width": 1, "color": "#000"}},
                      "hovertemplate": "landing<br>east %{x:.3f} km<br>north %{y:.3f} km<extra></extra>"})
     layout = {"title": {"text": title}, "height": 700, "plot_bgcolor": WATER if (land or lakes) else "#ffffff",
+              # Equal scale by shrinking the plot's box, not by widening a range past the outlines' box
+              # (the land is drawn for that box only: beyond it the water colour would show).
               "xaxis": {"title": {"text": "east of pad, km"}, "range": list(xlim), "showgrid": True,
-                        "gridcolor": "rgba(0,0,0,0.12)", "zeroline": False},
+                        "gridcolor": "rgba(0,0,0,0.12)", "zeroline": False, "constrain": "domain"},
               "yaxis": {"title": {"text": "north of pad, km"}, "range": list(ylim), "scaleanchor": "x",
-                        "scaleratio": 1, "showgrid": True, "gridcolor": "rgba(0,0,0,0.12)", "zeroline": False},
+                        "scaleratio": 1, "showgrid": True, "gridcolor": "rgba(0,0,0,0.12)", "zeroline": False,
+                        "constrain": "domain"},
               "legend": {"bgcolor": "rgba(255,255,255,0.8)", "x": 1.0, "xanchor": "right", "y": 0.0,
                          "yanchor": "bottom"},
               "annotations": _wind_annotation(wind), "hovermode": "closest",
