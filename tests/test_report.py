@@ -244,6 +244,28 @@ def test_range_safety_zone_in_metres(tmp_path):
         read_zones(bad, PadFrame(lat0, lon0))
 
 
+def test_the_cases_range_polygon_is_a_zone():
+    # [optimize.range] in metres from the pad is drawn as given (closed); in latitude and longitude
+    # it lands where read_zones puts the same corner from GeoJSON (the same pad frame, 1e-9 m).
+    from sdps.geo import PadFrame
+    from sdps.report.data import case_zones
+
+    lat0, lon0 = OVERBERG
+    frame = PadFrame(lat0, lon0)
+    square = [[0.0, 0.0], [0.0, 1000.0], [1000.0, 1000.0], [1000.0, 0.0]]
+    zone = case_zones({"optimize": {"range": {"north_east_m": square}}}, frame)[0]
+    assert zone["north_m"] == [0.0, 0.0, 1000.0, 1000.0, 0.0]
+    assert zone["east_m"] == [0.0, 1000.0, 1000.0, 0.0, 0.0]
+    corners = [[lat0, lon0], [lat0, lon0 + 0.01], [lat0 + 0.01, lon0]]
+    zone = case_zones({"optimize": {"range": {"latitude_longitude_deg": corners}}}, frame)[0]
+    n, e = frame.north_east([lat0 + 0.01], [lon0])
+    assert zone["north_m"][2] == pytest.approx(float(n[0]), abs=1e-9)
+    assert zone["east_m"][2] == pytest.approx(float(e[0]), abs=1e-9)
+    assert case_zones({"name": "no range"}, frame) == []
+    with pytest.raises(sdps.InputError, match="optimize.range"):
+        case_zones({"optimize": {"range": {"north_east_m": [[0, 0], [1, 1]]}}}, frame)
+
+
 # --- the commands on every results folder -----------------------------------------------------
 
 @pytest.fixture(scope="module")

@@ -122,6 +122,21 @@ def history_wind(flight, height_agl_m: float = 10.0) -> dict | None:
             "label": f"(flown, at {height_agl_m:g} m AGL)"}
 
 
+def case_zones(tree: dict | None, frame) -> list[dict]:
+    """The range polygon a case gives in ``[optimize.range]`` (``north_east_m`` from the pad, or
+    ``latitude_longitude_deg``), as a zone outline; none without one. Checked as the optimiser
+    checks it (:func:`sdps.optimize.config._range`)."""
+    section = ((tree or {}).get("optimize") or {}).get("range")
+    if section is None:
+        return []
+    from sdps.optimize.config import _range
+
+    points, _ = _range(section, frame)
+    north = [n for n, _e in points] + [points[0][0]]
+    east = [e for _n, e in points] + [points[0][1]]
+    return [{"name": "range ([optimize.range])", "north_m": north, "east_m": east}]
+
+
 def read_zones(path: str | os.PathLike | None, frame) -> list[dict]:
     """Range-safety zones from a GeoJSON file (Polygon or MultiPolygon features; each feature's
     ``name`` property names it), as outlines in metres east/north of the pad."""

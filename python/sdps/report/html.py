@@ -314,16 +314,17 @@ def write_report(folder, output=None, case=None, range_safety=None, nominal: boo
     ``sdps montecarlo`` or ``sdps sweep``; returns its path.
 
     ``case``: the case file when the folder does not hold one (older folders);
-    ``range_safety``: a GeoJSON file of range-safety polygons drawn on the map.
+    ``range_safety``: a GeoJSON file of range-safety polygons drawn on the map, beside the case's
+    own range polygon (``[optimize.range]``) when it gives one.
     """
-    from sdps.report.data import case_wind, history_wind, load_result, read_zones
+    from sdps.report.data import case_wind, case_zones, history_wind, load_result, read_zones
 
     result = load_result(folder, case=case, nominal=nominal)
     out = Path(output) if output else Path(folder) / "report.html"
     tree = json.loads(result.case.to_json()) if result.case is not None else None
     wind = case_wind(tree)
     frame = _frame(result.flight, result.summary)
-    zones = read_zones(range_safety, frame)
+    zones = case_zones(tree, frame) + read_zones(range_safety, frame)
     if result.kind == "flight":
         return flight_report(result.flight, out, case_toml=result.case_toml,
                              wind=wind or history_wind(result.flight), zones=zones)
