@@ -66,6 +66,21 @@ def test_best_design_is_a_complete_case_that_flies_the_same(tmp_path):
     assert "[optimize]" not in text and "# Fin sizing of the paper's validation vehicle" in text
     for key, value in best["params"].items():
         assert history.loc[history["trial"] == best["trial"], key].item() == value
+    # sdps report on the study's folder: the best design's flight (its apogee, the best trial's) and every
+    # trial's objective on the page.
+    import re
+
+    from sdps.report.html import write_report
+
+    page = write_report(out).read_text()
+    figures = json.loads(re.search(r'<script type="application/json" id="sdps-figures">(.*?)</script>', page,
+                                   re.S).group(1).replace("<\\/", "</"))
+    points = [y for t in figures["plot-trials"]["data"] for y in t["y"]]
+    assert sorted(points) == sorted(history["objective_0"].tolist())
+    assert f"{best['objectives']['apogee_agl_m']:,.1f} m AGL" in page
+    # sdps plot on it: the convergence figure and the best design's flight figures and tracks.
+    assert main(["plot", str(out), "--format", "png"]) == 0
+    assert (out / "plots" / "convergence.png").is_file() and (out / "best" / "trajectory.kml").is_file()
     # A resume with more trials continues the study; the first trials are kept.
     assert main(["optimize", str(EXAMPLES / "optimize-fins.toml"), "--trials", "12", "--no-progress", "-o", str(out),
                  "--resume"]) == 0

@@ -163,3 +163,28 @@ def test_the_months_command_prints_the_table_and_writes_the_map(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "sdps", "montecarlo", str(c), "--months", "3"],
                          capture_output=True, text=True, env=env)
     assert bad.returncode != 0 and "months [3]" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_the_report_of_a_monthly_study_maps_every_month(study):
+    # sdps report on the study's folder: one page with the months' table and, for each month, its
+    # landing points and its ellipses (those of the month's own summary, sdps.ellipses' boundaries).
+    import json
+    import re
+
+    from sdps.report.html import write_report
+
+    _, tmp, _result = study
+    page = write_report(tmp / "out").read_text()
+    assert "Monthly study, 3 months" in page
+    figures = json.loads(re.search(r'<script type="application/json" id="sdps-figures">(.*?)</script>', page,
+                                   re.S).group(1).replace("<\\/", "</"))
+    names = [t.get("name", "") for t in figures["plot-map"]["data"]]
+    for month in ("month 01", "month 04", "month 07"):
+        assert any(n.startswith(month) for n in names), names
+    assert "months" in page and "wind" in page.lower()
+    # sdps plot on it: each month's Monte Carlo figures and landing ellipses in its own folder.
+    from sdps.cli import main
+
+    assert main(["plot", str(tmp / "out"), "--format", "png"]) == 0
+    for month in ("month-01", "month-04", "month-07"):
+        assert (tmp / "out" / month / "landing.geojson").is_file()

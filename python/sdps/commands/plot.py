@@ -1,5 +1,6 @@
 """``sdps plot OUTDIR``: figures, KML and GeoJSON of a results folder: a flight (``sdps run``), a
-Monte Carlo or a sweep (``sdps montecarlo``, ``sdps sweep``: the landing points and ellipses)."""
+Monte Carlo or a sweep (``sdps montecarlo``, ``sdps sweep``: the landing points and ellipses), a
+monthly study (each month's) or an optimisation (its study figures and the best design's flight)."""
 
 from __future__ import annotations
 
@@ -128,13 +129,27 @@ def write_run_plots(outdir: Path, formats=("png", "svg"), dpi: int = 100, map: b
 def main(args: argparse.Namespace) -> int:
     from sdps.report.data import folder_kind
 
+    from sdps.report import studies
+
     outdir = Path(args.outdir)
-    if folder_kind(outdir) == "flight":
+    if args.dpi <= 0 or args.dpi > 1200:
+        raise sdps.InputError(f"--dpi = {args.dpi}: expected 1 to 1200")
+    if studies.is_monthly(outdir):
+        # A monthly study: each month's Monte Carlo figures, KML and GeoJSON in its own folder.
+        paths = []
+        for month in sorted(d for d in outdir.glob("month-*") if (d / "flights.parquet").is_file()):
+            paths += write_run_plots(month, formats=formats(args.format), dpi=args.dpi, map=not args.no_map,
+                                     tiles=args.tiles, case=args.case)
+    elif studies.is_optimisation(outdir):
+        # An optimisation: its study figures, and the best design's flight in best/.
+        paths = studies.save_optimisation_plots(outdir, formats=formats(args.format), dpi=args.dpi)
+        best = outdir / "best-case.toml"
+        if best.is_file():
+            paths += write_outputs(sdps.simulate(best), outdir / "best", args)
+    elif folder_kind(outdir) == "flight":
         flight = sdps.Flight.load(outdir)
         paths = write_outputs(flight, outdir, args)
     else:
-        if args.dpi <= 0 or args.dpi > 1200:
-            raise sdps.InputError(f"--dpi = {args.dpi}: expected 1 to 1200")
         paths = write_run_plots(outdir, formats=formats(args.format), dpi=args.dpi, map=not args.no_map,
                                 tiles=args.tiles, case=args.case)
     print(f"wrote {len(paths)} files in {outdir}: {', '.join(sorted({p.suffix[1:] for p in paths}))}")

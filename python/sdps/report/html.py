@@ -311,14 +311,22 @@ def _write(path, text: str) -> Path:
 
 def write_report(folder, output=None, case=None, range_safety=None, nominal: bool = True) -> Path:
     """Writes ``report.html`` (or ``output``) for any results folder of ``sdps run``,
-    ``sdps montecarlo`` or ``sdps sweep``; returns its path.
+    ``sdps montecarlo`` (a monthly study's folder too), ``sdps sweep`` or ``sdps optimize``;
+    returns its path.
 
     ``case``: the case file when the folder does not hold one (older folders);
     ``range_safety``: a GeoJSON file of range-safety polygons drawn on the map, beside the case's
     own range polygon (``[optimize.range]``) when it gives one.
     """
+    from sdps.report import studies
     from sdps.report.data import case_wind, case_zones, history_wind, load_result, read_zones
 
+    if studies.is_monthly(folder):
+        return studies.monthly_report(folder, Path(output) if output else Path(folder) / "report.html",
+                                      range_safety=range_safety)
+    if studies.is_optimisation(folder):
+        return studies.optimisation_report(folder, Path(output) if output else Path(folder) / "report.html",
+                                           range_safety=range_safety)
     result = load_result(folder, case=case, nominal=nominal)
     out = Path(output) if output else Path(folder) / "report.html"
     tree = json.loads(result.case.to_json()) if result.case is not None else None
