@@ -80,6 +80,21 @@ def test_screening_flights_are_those_of_the_sweep_runner(tmp_path):
                                                                               stats.norm.ppf(0.95)), rtol=1e-12)
     assert (tmp_path / "plots" / "tornado-apogee_agl_m.png").is_file()
     assert json.loads((tmp_path / "sensitivity.json").read_text())["ranked"]["apogee_agl_m"][0]["rank"] == 1
+    # sdps report on the folder: one tornado per outcome whose bars are the screening table's swings.
+    import re
+
+    from sdps.report.html import write_report
+
+    page = write_report(tmp_path).read_text()
+    figures = json.loads(re.search(r'<script type="application/json" id="sdps-figures">(.*?)</script>', page,
+                                   re.S).group(1).replace("<\\/", "</"))
+    tornado = figures["plot-tornado-0"]["data"]
+    bars = dict(zip(tornado[0]["y"], tornado[0]["x"]))
+    assert bars["motor.thrust_n"] == pytest.approx(scr.loc["motor.thrust_n", "low_delta"], rel=1e-12)
+    # sdps plot redraws its figures from the folder alone.
+    (tmp_path / "plots" / "tornado-apogee_agl_m.png").unlink()
+    assert main(["plot", str(tmp_path), "--format", "png"]) == 0
+    assert (tmp_path / "plots" / "tornado-apogee_agl_m.png").is_file()
 
 
 def test_sensitivity_command_and_its_errors(tmp_path, capsys):

@@ -1,6 +1,7 @@
 """``sdps plot OUTDIR``: figures, KML and GeoJSON of a results folder: a flight (``sdps run``), a
 Monte Carlo or a sweep (``sdps montecarlo``, ``sdps sweep``: the landing points and ellipses), a
-monthly study (each month's) or an optimisation (its study figures and the best design's flight)."""
+monthly study (each month's), a sensitivity study (its tornado and Sobol figures) or an optimisation
+(its study figures and the best design's flight)."""
 
 from __future__ import annotations
 
@@ -140,6 +141,8 @@ def main(args: argparse.Namespace) -> int:
         for month in sorted(d for d in outdir.glob("month-*") if (d / "flights.parquet").is_file()):
             paths += write_run_plots(month, formats=formats(args.format), dpi=args.dpi, map=not args.no_map,
                                      tiles=args.tiles, case=args.case)
+    elif studies.is_sensitivity(outdir):
+        paths = studies.save_sensitivity_plots(outdir, formats=formats(args.format), dpi=args.dpi)
     elif studies.is_optimisation(outdir):
         # An optimisation: its study figures, and the best design's flight in best/.
         paths = studies.save_optimisation_plots(outdir, formats=formats(args.format), dpi=args.dpi)

@@ -324,6 +324,8 @@ def write_report(folder, output=None, case=None, range_safety=None, nominal: boo
     if studies.is_monthly(folder):
         return studies.monthly_report(folder, Path(output) if output else Path(folder) / "report.html",
                                       range_safety=range_safety)
+    if studies.is_sensitivity(folder):
+        return studies.sensitivity_report(folder, Path(output) if output else Path(folder) / "report.html")
     if studies.is_optimisation(folder):
         return studies.optimisation_report(folder, Path(output) if output else Path(folder) / "report.html",
                                            range_safety=range_safety)

@@ -146,3 +146,65 @@ def save_optimisation_plots(folder, formats=("png",), dpi: int = 100) -> list[Pa
         paths.append(p)
     plt.close(fig)
     return paths
+
+
+def is_sensitivity(folder: Path) -> bool:
+    return (Path(folder) / "sensitivity.json").is_file()
+
+
+def sensitivity_report(folder, path) -> Path:
+    """The page of a sensitivity study (``sdps sensitivity``): its summary, per outcome the Sobol
+    indices (first order S1 and total ST with their intervals) and the one-at-a-time swings, and
+    their tables."""
+    folder = Path(folder)
+    summary = json.loads((folder / "sensitivity.json").read_text())
+    figures: dict[str, dict] = {}
+    sections = [("summary", "Summary", f"<pre>{H._esc(json.dumps(summary, indent=2, default=str))}</pre>")]
+    indices = folder / "indices.csv"
+    if indices.is_file():
+        t = pd.read_csv(indices)
+        for k, (outcome, rows) in enumerate(t.groupby("outcome", sort=False)):
+            data = [{"type": "bar", "orientation": "h", "y": rows["input"].tolist(), "x": rows[s].tolist(),
+                     "name": s, "error_x": {"type": "data", "array": rows[f"{s}_conf"].tolist()}}
+                    for s in ("S1", "ST")]
+            figures[f"plot-sobol-{k}"] = {"data": data, "layout": {
+                "title": {"text": f"Sobol indices: {outcome}"}, "barmode": "group", "height": 120 + 40 * len(rows),
+                "xaxis": {"title": {"text": "share of the variance"}}, "margin": {"l": 260}}}
+        sections.append(("sobol", "Sobol indices", "".join(H._plot_div(f"plot-sobol-{k}")
+                                                            for k in range(t["outcome"].nunique()))
+                         + _table_html(t)))
+    screening = folder / "screening.csv"
+    if screening.is_file():
+        t = pd.read_csv(screening)
+        for k, (outcome, rows) in enumerate(t.groupby("outcome", sort=False)):
+            rows = rows.sort_values("swing")
+            data = [{"type": "bar", "orientation": "h", "y": rows["input"].tolist(), "x": rows[c].tolist(),
+                     "name": label} for c, label in (("low_delta", "lowest"), ("high_delta", "highest"))]
+            figures[f"plot-tornado-{k}"] = {"data": data, "layout": {
+                "title": {"text": f"One at a time: {outcome} minus the case as written"}, "barmode": "overlay",
+                "height": 120 + 40 * len(rows), "margin": {"l": 260}}}
+        sections.append(("screening", "One at a time", "".join(H._plot_div(f"plot-tornado-{k}")
+                                                                for k in range(t["outcome"].nunique()))
+                         + _table_html(t)))
+    name = summary.get("case") or "sensitivity"
+    return H._write(path, H.page(name, H._stamp("Sensitivity study"), sections, figures))
+
+
+def save_sensitivity_plots(folder, formats=("png",), dpi: int = 100) -> list[Path]:
+    """A sensitivity folder's tornado and Sobol figures, redrawn from its tables and
+    sensitivity.json into ``plots/`` (as ``sdps sensitivity --plots`` draws them)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from types import SimpleNamespace
+
+    from sdps.sensitivity.plots import save_plots
+
+    folder = Path(folder)
+    summary = json.loads((folder / "sensitivity.json").read_text())
+    read = (lambda name: pd.read_csv(folder / name) if (folder / name).is_file() else None)
+    sobol, screening = read("indices.csv"), read("screening.csv")
+    outcomes = list(summary.get("ranked") or (sobol if sobol is not None else screening)["outcome"].unique())
+    study = SimpleNamespace(outcomes=outcomes, sobol=sobol, screening=screening,
+                            baseline=summary.get("baseline") or {}, settings=summary)
+    return save_plots(study, folder / "plots", formats=formats, dpi=dpi)
