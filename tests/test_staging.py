@@ -217,3 +217,15 @@ def test_a_strap_on_monte_carlo_gives_each_booster_its_landing_columns():
     failed = t["fail.stages.boosters.motor.no_ignition"]
     assert failed.any() and (~failed).any()
     assert t.loc[failed, "apogee_agl_m"].max() < t.loc[~failed, "apogee_agl_m"].min()
+
+
+def test_the_budget_of_a_set_of_motors_lists_every_motors_hardware():
+    # sdps vehicle of the strap-on example: every line of the budget adds up to the stack's mass at the
+    # ignition (1e-9 kg: the mass model composes the same parts), with a hardware line per motor (the two
+    # H128Ws at their pods, the J350W on the axis) at the hardware mass the database gives each.
+    budget = sdps.vehicle.budget(STRAP_ONS)
+    lines = budget["components"]
+    assert sum(c["mass_kg"] for c in lines) == pytest.approx(budget["ignition"]["mass_kg"], abs=1e-9)
+    hardware = {c["name"]: c["mass_kg"] for c in lines if c["name"].startswith("motor hardware")}
+    assert len(hardware) == 3
+    assert sorted(hardware.values()) == pytest.approx([0.1075, 0.1075, 0.2900], abs=6e-5)

@@ -291,3 +291,23 @@ pub fn motor_set_mass(case: &Case) -> SdpsResult<(MassProperties, Vec<Propellant
     }
     Ok((hardware, parts))
 }
+
+/// Each copy's hardware in the set (a thin-walled cylinder at its place) with
+/// its label and the note of where its mass comes from, for the vehicle's budget.
+pub fn motor_set_hardware(case: &Case) -> SdpsResult<Vec<(String, MassProperties, String)>> {
+    let labels = crate::case::motor_labels(&case.motor, &case.motors);
+    let mut labels = labels.into_iter().map(|(_, label)| label);
+    let mut out = Vec::new();
+    for g in groups(case) {
+        let single = single_motor_case(case, g.config);
+        let on_axis = super::curve_motor::hardware(&single).map_err(|e| rename(e, "motor", &g.key))?;
+        for offset in copy_offsets(g.config) {
+            let label = labels.next().unwrap_or_else(|| g.name.clone());
+            if let Some(h) = &on_axis {
+                let at = MassProperties::new(h.body.mass_kg, h.body.cg_m + offset, h.body.inertia_cg_kg_m2);
+                out.push((label, at, format!("{}: {}", g.key, h.line)));
+            }
+        }
+    }
+    Ok(out)
+}

@@ -448,7 +448,7 @@ fn staged_vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
     let stages: Vec<&str> = case.stages.iter().map(|s| s.name.as_str()).collect();
     report.notes.push(format!(
         "a staged vehicle: the stack at the launch ({} below the upper stage); \"burnout\" is the first \
-         stage's, with the motors above still loaded",
+         stage's, the motors above that light after a separation still loaded",
         stages.join(", ")
     ));
     Ok(report)
@@ -514,7 +514,22 @@ pub fn vehicle_report(case: &Case) -> SdpsResult<VehicleReport> {
             });
         }
     }
-    if let Some(h) = build::curve_motor::hardware(case)? {
+    if build::motor_set::is_motor_set(case) {
+        // A set of motors: each copy's hardware at its place (the mass model's parts).
+        let mut lines = Vec::new();
+        for (label, props, line) in build::motor_set::motor_set_hardware(case)? {
+            report.components.push(item(
+                &format!("motor hardware ({label})"),
+                "tube",
+                &props,
+                props.mass_kg,
+            ));
+            if !lines.contains(&line) {
+                lines.push(line);
+            }
+        }
+        report.notes.extend(lines);
+    } else if let Some(h) = build::curve_motor::hardware(case)? {
         report
             .components
             .push(item("motor hardware", "tube", &h.body, h.body.mass_kg));
