@@ -35,10 +35,12 @@
 //! ```
 
 mod events;
+mod rosenbrock;
 mod stepper;
 mod tableau;
 
 pub use events::{find_crossing, Direction, EventHit, DEFAULT_EVENT_TOL_S};
+pub use rosenbrock::{RosenbrockW, ROS34PW2};
 pub use stepper::{Integrator, StepInfo};
 pub use tableau::{ButcherTableau, DORMAND_PRINCE_54, EULER, RK4};
 
@@ -101,6 +103,12 @@ pub enum IntegratorKind {
     #[default]
     #[serde(alias = "dopri5", alias = "rk45", alias = "dopri", alias = "dormand-prince")]
     Dopri45,
+    /// Rang & Angermann's Rosenbrock-W method ROS34PW2: order 3(2), L-stable,
+    /// error control and a cubic dense output; a finite-difference Jacobian
+    /// kept over several steps. Not held by the stability limit of the
+    /// weathercock oscillation that caps the explicit methods' step.
+    #[serde(alias = "rosenbrock", alias = "rosw")]
+    Ros34pw2,
 }
 
 impl IntegratorKind {
@@ -110,6 +118,16 @@ impl IntegratorKind {
             IntegratorKind::Euler => &EULER,
             IntegratorKind::Rk4 => &RK4,
             IntegratorKind::Dopri45 => &DORMAND_PRINCE_54,
+            // A W-method with W = 0 is this explicit method (see `RosenbrockW`).
+            IntegratorKind::Ros34pw2 => &ROS34PW2.explicit,
+        }
+    }
+
+    /// The Rosenbrock-W coefficients, for the linearly implicit methods.
+    pub fn rosenbrock(self) -> Option<&'static RosenbrockW> {
+        match self {
+            IntegratorKind::Ros34pw2 => Some(&ROS34PW2),
+            _ => None,
         }
     }
 
@@ -124,6 +142,7 @@ impl IntegratorKind {
             IntegratorKind::Euler => "euler",
             IntegratorKind::Rk4 => "rk4",
             IntegratorKind::Dopri45 => "dopri45",
+            IntegratorKind::Ros34pw2 => "ros34pw2",
         }
     }
 }

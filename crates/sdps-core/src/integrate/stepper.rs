@@ -4,6 +4,9 @@ use super::events::{find_crossing, Direction, EventHit, DEFAULT_EVENT_TOL_S};
 use super::{ButcherTableau, IntegratorKind, IntegratorSettings, OdeSystem};
 use crate::error::{SdpsError, SdpsResult};
 
+mod rosenbrock_step;
+use rosenbrock_step::RosenbrockWork;
+
 /// Safety factor of the step-size controller (HNW I, §II.4, eq. 4.13: "fac").
 const SAFETY: f64 = 0.9;
 /// Smallest step-size ratio per attempt ("facmin").
@@ -87,6 +90,8 @@ pub struct Integrator {
     n_eval: u64,
     n_accept: u64,
     n_reject: u64,
+    /// The Rosenbrock-W method's data and work (None for explicit methods).
+    rosenbrock: Option<Box<RosenbrockWork>>,
 }
 
 impl Integrator {
@@ -95,6 +100,9 @@ impl Integrator {
     pub fn new(kind: IntegratorKind, dimension: usize, settings: IntegratorSettings) -> SdpsResult<Self> {
         let mut integ = Self::with_tableau(kind.tableau(), dimension, settings)?;
         integ.kind = Some(kind);
+        if let Some(method) = kind.rosenbrock() {
+            integ.rosenbrock = Some(Box::new(RosenbrockWork::new(method.transformed(), dimension)));
+        }
         Ok(integ)
     }
 
@@ -152,6 +160,7 @@ impl Integrator {
             n_eval: 0,
             n_accept: 0,
             n_reject: 0,
+            rosenbrock: None,
         })
     }
 
@@ -213,6 +222,10 @@ impl Integrator {
             evals += 1;
             self.n_eval += 1;
             evaluate(sys, t0, y, &mut self.k[..n])?;
+        }
+
+        if self.rosenbrock.is_some() {
+            return self.step_rosenbrock(sys, t, y, t_max, evals);
         }
 
         let remaining = t_max - t0;
@@ -470,6 +483,9 @@ impl Integrator {
     /// The dense output of the last step stays available.
     pub fn reset(&mut self) {
         self.f_last_valid = false;
+        if let Some(w) = self.rosenbrock.as_deref_mut() {
+            w.forget_jacobian();
+        }
         self.h_next = if self.adaptive {
             self.settings
                 .step_s
@@ -482,6 +498,9 @@ impl Integrator {
     /// Forgets only the cached end-of-step derivative (see the type docs).
     pub fn forget_derivative(&mut self) {
         self.f_last_valid = false;
+        if let Some(w) = self.rosenbrock.as_deref_mut() {
+            w.forget_jacobian();
+        }
     }
 
     /// The built-in method, if the integrator was made with [`Integrator::new`].
@@ -536,6 +555,17 @@ impl Integrator {
     /// Total rejected attempts.
     pub fn rejected_steps(&self) -> u64 {
         self.n_reject
+    }
+
+    /// Finite-difference Jacobians computed (Rosenbrock-W methods; 0 otherwise).
+    /// Their evaluations are included in [`Integrator::evaluations`].
+    pub fn jacobians(&self) -> u64 {
+        self.rosenbrock.as_ref().map_or(0, |w| w.jacobians)
+    }
+
+    /// LU decompositions of I/(h gamma) - W (Rosenbrock-W methods; 0 otherwise).
+    pub fn decompositions(&self) -> u64 {
+        self.rosenbrock.as_ref().map_or(0, |w| w.decompositions)
     }
 }
 

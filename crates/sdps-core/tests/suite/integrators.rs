@@ -645,7 +645,12 @@ fn expect_invalid(result: SdpsResult<Integrator>, field: &str) {
 #[test]
 fn bad_settings_are_refused_with_the_field_named() {
     let base = IntegratorSettings::default();
-    for kind in [IntegratorKind::Euler, IntegratorKind::Rk4, IntegratorKind::Dopri45] {
+    for kind in [
+        IntegratorKind::Euler,
+        IntegratorKind::Rk4,
+        IntegratorKind::Dopri45,
+        IntegratorKind::Ros34pw2,
+    ] {
         for bad in [0.0, -0.01, f64::NAN, f64::INFINITY] {
             let s = IntegratorSettings { step_s: bad, ..base };
             expect_invalid(Integrator::new(kind, 2, s), "simulation.step_s");
@@ -684,7 +689,12 @@ fn bad_settings_are_refused_with_the_field_named() {
 
 #[test]
 fn nan_derivative_stops_with_the_index_named() {
-    for kind in [IntegratorKind::Euler, IntegratorKind::Rk4, IntegratorKind::Dopri45] {
+    for kind in [
+        IntegratorKind::Euler,
+        IntegratorKind::Rk4,
+        IntegratorKind::Dopri45,
+        IntegratorKind::Ros34pw2,
+    ] {
         // Component 1 turns NaN after t = 0.5.
         let mut sys = FnSystem::new(|t, y, dy| {
             dy[0] = y[1];
@@ -843,7 +853,12 @@ fn steps_dense_output_and_events_do_not_allocate() {
         }
         Ok(())
     });
-    for kind in [IntegratorKind::Euler, IntegratorKind::Rk4, IntegratorKind::Dopri45] {
+    for kind in [
+        IntegratorKind::Euler,
+        IntegratorKind::Rk4,
+        IntegratorKind::Dopri45,
+        IntegratorKind::Ros34pw2,
+    ] {
         let mut integ = Integrator::new(kind, dim, adaptive(1e-8)).unwrap();
         let mut y = vec![1.0; dim];
         let mut scratch = vec![0.0; dim];

@@ -27,6 +27,7 @@ mod motor_sets;
 mod nasa_check_cases;
 mod pods;
 mod propulsion_models;
+mod rosenbrock;
 mod staging;
 mod turbulence;
 mod vehicle_config;

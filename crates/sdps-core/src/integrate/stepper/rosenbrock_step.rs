@@ -1,0 +1,360 @@
+//! The Rosenbrock-W step of [`Integrator`] (ROS34PW2): a finite-difference
+//! Jacobian kept over several steps, one LU decomposition per step size, one
+//! linear solve per stage.
+
+use super::{check_state, evaluate, Integrator, StepInfo, FAC_MAX, FAC_MIN, LAST_STEP_STRETCH, SAFETY};
+use crate::error::{SdpsError, SdpsResult};
+use crate::integrate::rosenbrock::Transformed;
+use crate::integrate::OdeSystem;
+
+/// Accepted steps over which one Jacobian is kept (it is also renewed after a
+/// rejected step). A W-method's accuracy does not depend on W, only its
+/// stability does, and the weathercock frequency changes over seconds, not
+/// steps. On the validation vehicle at rtol 1e-6 a Jacobian every step costs
+/// 4,277 evaluations (242 steps), every 5 steps 3,159 (313 steps), every 10
+/// without the renewal after a rejection 2,601 (401 steps, but 1.8e-4 off in
+/// the impact point where the others are within 3.4e-5); see
+/// docs/models/integrators.md.
+const JACOBIAN_MAX_AGE: u32 = 5;
+
+/// Work buffers of the Rosenbrock-W step.
+#[derive(Debug, Clone)]
+pub(super) struct RosenbrockWork {
+    pub method: Transformed,
+    /// Finite-difference Jacobian df/dy, row-major n x n.
+    jacobian: Vec<f64>,
+    /// LU factors of I / (h gamma) - W, row-major, with the row pivots.
+    lu: Vec<f64>,
+    pivots: Vec<usize>,
+    /// Step size and Jacobian the LU factors belong to.
+    lu_h: f64,
+    lu_valid: bool,
+    jacobian_valid: bool,
+    /// Accepted steps since the Jacobian was computed.
+    jacobian_age: u32,
+    /// f(t0, y0) of the step being attempted.
+    f0: Vec<f64>,
+    /// Scratch for the Jacobian's columns.
+    f_col: Vec<f64>,
+    y_pert: Vec<f64>,
+    /// Jacobians and LU decompositions computed (for the statistics).
+    pub jacobians: u64,
+    pub decompositions: u64,
+}
+
+impl RosenbrockWork {
+    pub fn new(method: Transformed, n: usize) -> Self {
+        RosenbrockWork {
+            method,
+            jacobian: vec![0.0; n * n],
+            lu: vec![0.0; n * n],
+            pivots: vec![0; n],
+            lu_h: f64::NAN,
+            lu_valid: false,
+            jacobian_valid: false,
+            jacobian_age: 0,
+            f0: vec![0.0; n],
+            f_col: vec![0.0; n],
+            y_pert: vec![0.0; n],
+            jacobians: 0,
+            decompositions: 0,
+        }
+    }
+
+    /// Forgets the Jacobian (the system changed discontinuously).
+    pub fn forget_jacobian(&mut self) {
+        self.jacobian_valid = false;
+        self.lu_valid = false;
+    }
+
+    /// Forward-difference Jacobian at (t, y) with f(t, y) = `f0`; increments
+    /// sqrt(eps * max(1e-5, |y_j|)) as in Hairer's RADAU5 (HNW II §IV.8).
+    fn compute_jacobian<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &[f64]) -> SdpsResult<u32> {
+        let n = y.len();
+        self.y_pert.copy_from_slice(y);
+        for (col, &y_col) in y.iter().enumerate() {
+            let delta = (f64::EPSILON * y_col.abs().max(1e-5)).sqrt();
+            self.y_pert[col] = y_col + delta;
+            // The increment as represented, so that the quotient is exact in it.
+            let step = self.y_pert[col] - y_col;
+            evaluate(sys, t, &self.y_pert, &mut self.f_col)?;
+            self.y_pert[col] = y_col;
+            for row in 0..n {
+                self.jacobian[row * n + col] = (self.f_col[row] - self.f0[row]) / step;
+            }
+        }
+        self.jacobian_valid = true;
+        self.jacobian_age = 0;
+        self.lu_valid = false;
+        self.jacobians += 1;
+        Ok(n as u32)
+    }
+
+    /// LU decomposition with partial pivoting of I / (h gamma) - W. False if
+    /// the matrix is singular (h gamma equal to the inverse of an eigenvalue).
+    fn decompose(&mut self, h: f64) -> bool {
+        let n = self.pivots.len();
+        let diag = 1.0 / (h * self.method.gamma);
+        for (l, j) in self.lu.iter_mut().zip(&self.jacobian) {
+            *l = -j;
+        }
+        for i in 0..n {
+            self.lu[i * n + i] += diag;
+        }
+        self.decompositions += 1;
+        self.lu_h = h;
+        self.lu_valid = lu_in_place(&mut self.lu, &mut self.pivots, n);
+        self.lu_valid
+    }
+}
+
+/// In-place Doolittle LU with partial pivoting (Golub & Van Loan, Alg. 3.4.1).
+fn lu_in_place(a: &mut [f64], piv: &mut [usize], n: usize) -> bool {
+    for k in 0..n {
+        let (mut p, mut best) = (k, a[k * n + k].abs());
+        for i in k + 1..n {
+            let v = a[i * n + k].abs();
+            if v > best {
+                (p, best) = (i, v);
+            }
+        }
+        piv[k] = p;
+        // `!(best > 0)` also catches a NaN pivot.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(best > 0.0) {
+            return false;
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+        }
+        let inv = 1.0 / a[k * n + k];
+        for i in k + 1..n {
+            let l = a[i * n + k] * inv;
+            a[i * n + k] = l;
+            if l != 0.0 {
+                for j in k + 1..n {
+                    a[i * n + j] -= l * a[k * n + j];
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves (LU) x = b in place.
+fn lu_solve(a: &[f64], piv: &[usize], x: &mut [f64]) {
+    let n = piv.len();
+    for (k, &p) in piv.iter().enumerate() {
+        x.swap(k, p);
+    }
+    for i in 1..n {
+        let row = &a[i * n..i * n + i];
+        let s: f64 = row.iter().zip(&x[..i]).map(|(l, v)| l * v).sum();
+        x[i] -= s;
+    }
+    for i in (0..n).rev() {
+        let row = &a[i * n + i + 1..(i + 1) * n];
+        let s: f64 = row.iter().zip(&x[i + 1..]).map(|(u, v)| u * v).sum();
+        x[i] = (x[i] - s) / a[i * n + i];
+    }
+}
+
+impl Integrator {
+    /// One accepted Rosenbrock-W step from (t0, y) with f(t0, y) in `k[..n]`
+    /// (see [`Integrator::step`] for the contract; `evals` counts what the
+    /// caller already spent).
+    pub(super) fn step_rosenbrock<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: &mut f64,
+        y: &mut [f64],
+        t_max: f64,
+        mut evals: u32,
+    ) -> SdpsResult<StepInfo> {
+        let n = self.dim;
+        let t0 = *t;
+        let w = self.rosenbrock.as_deref_mut().expect("a Rosenbrock-W integrator");
+        let s = w.method.stages;
+        w.f0.copy_from_slice(&self.k[..n]);
+        if !w.jacobian_valid || w.jacobian_age >= JACOBIAN_MAX_AGE {
+            let spent = w.compute_jacobian(sys, t0, y)?;
+            evals += spent;
+            self.n_eval += u64::from(spent);
+        }
+        let remaining = t_max - t0;
+        let mut h = self.h_next;
+        let planned = h;
+        let mut rejected = 0u32;
+        let err_exponent = 1.0 / (f64::from(w.method.order.min(w.method.embedded_order)) + 1.0);
+        loop {
+            let last = h * LAST_STEP_STRETCH >= remaining;
+            if last {
+                h = remaining;
+            }
+            let t_new = if last { t_max } else { t0 + h };
+            if t_new <= t0 {
+                return Err(SdpsError::Simulation(format!(
+                    "step size {h:e} s at t = {t0} s is too small to advance the time"
+                )));
+            }
+            if (!w.lu_valid || w.lu_h != h) && !w.decompose(h) {
+                // Singular: h gamma hits an eigenvalue's inverse; a shorter step moves off it.
+                h *= 0.5;
+                rejected += 1;
+                self.n_reject += 1;
+                if h < self.settings.min_step_s {
+                    return Err(SdpsError::Simulation(format!(
+                        "at t = {t0} s the Rosenbrock matrix I/(h gamma) - J stayed singular down to h = {h:e} s"
+                    )));
+                }
+                continue;
+            }
+
+            // Stages u_0 .. u_{s-1}, stored in k.
+            for i in 0..s {
+                let (done, rest) = self.k.split_at_mut(i * n);
+                let ui = &mut rest[..n];
+                if i == 0 {
+                    ui.copy_from_slice(&w.f0);
+                } else {
+                    self.y_stage.copy_from_slice(y);
+                    for j in 0..i {
+                        let a = w.method.a[i * s + j];
+                        if a != 0.0 {
+                            for (ys, u) in self.y_stage.iter_mut().zip(&done[j * n..(j + 1) * n]) {
+                                *ys += a * u;
+                            }
+                        }
+                    }
+                    let ts = if w.method.nodes[i] == 1.0 {
+                        t_new
+                    } else {
+                        t0 + w.method.nodes[i] * h
+                    };
+                    check_state(&self.y_stage, ts, "at a Rosenbrock stage")?;
+                    evals += 1;
+                    self.n_eval += 1;
+                    evaluate(sys, ts, &self.y_stage, ui)?;
+                }
+                for j in 0..i {
+                    let c = w.method.c[i * s + j] / h;
+                    if c != 0.0 {
+                        for (v, u) in ui.iter_mut().zip(&done[j * n..(j + 1) * n]) {
+                            *v += c * u;
+                        }
+                    }
+                }
+                lu_solve(&w.lu, &w.pivots, ui);
+            }
+
+            // y_new and the error estimate.
+            let (atol, rtol) = (self.settings.atol, self.settings.rtol);
+            let mut sum = 0.0;
+            for (i, &y0) in y.iter().enumerate() {
+                let (mut yn, mut e) = (y0, 0.0);
+                for j in 0..s {
+                    let u = self.k[j * n + i];
+                    yn += w.method.m[j] * u;
+                    e += w.method.e[j] * u;
+                }
+                self.y_new[i] = yn;
+                let r = e / (atol + rtol * y0.abs().max(yn.abs()));
+                sum += r * r;
+            }
+            let err = (sum / n as f64).sqrt();
+            check_state(&self.y_new, t_new, "after the step")?;
+
+            // `!(err <= 1)` also rejects a NaN error.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(err <= 1.0) {
+                rejected += 1;
+                self.n_reject += 1;
+                let fac = if err.is_finite() {
+                    (SAFETY * err.powf(-err_exponent)).max(FAC_MIN)
+                } else {
+                    FAC_MIN
+                };
+                h *= fac;
+                if h < self.settings.min_step_s {
+                    return Err(SdpsError::Simulation(format!(
+                        "at t = {t0} s the step size h = {h:e} s fell below simulation.min_step_s = {:e} s \
+                         without meeting the tolerance (error norm {err:.3e} after {rejected} rejections): \
+                         a discontinuity or an ill-posed model",
+                        self.settings.min_step_s
+                    )));
+                }
+                // A stale Jacobian may be what failed: take a fresh one once.
+                if w.jacobian_age > 0 {
+                    let spent = w.compute_jacobian(sys, t0, y)?;
+                    evals += spent;
+                    self.n_eval += u64::from(spent);
+                }
+                continue;
+            }
+            let mut fac = if err == 0.0 {
+                FAC_MAX
+            } else {
+                (SAFETY * err.powf(-err_exponent)).clamp(FAC_MIN, FAC_MAX)
+            };
+            if rejected > 0 {
+                fac = fac.min(1.0);
+            }
+            let mut h_next = h * fac;
+            if last && rejected == 0 {
+                h_next = h_next.max(planned);
+            }
+            self.h_next = h_next.clamp(self.settings.min_step_s, self.settings.max_step_s);
+            w.jacobian_age += 1;
+
+            // Accepted: f(t_new, y_new) for the next step's first stage, and the
+            // last call the system sees (its cached evaluation is at the new state).
+            self.f_last_valid = false;
+            evals += 1;
+            self.n_eval += 1;
+            evaluate(sys, t_new, &self.y_new, &mut self.f_last)?;
+
+            // Dense output y0 + theta D0 + theta^2 D1 + theta^3 D2, stored in
+            // the Hermite-like blocks of `dense()`: D = D0 + D1 + D2 (= y1 - y0),
+            // B = -(D1 + D2), C = -D2, E = 0.
+            {
+                let (y0b, rest) = self.dense.split_at_mut(n);
+                let (db, rest) = rest.split_at_mut(n);
+                let (bb, rest) = rest.split_at_mut(n);
+                let (cb, eb) = rest.split_at_mut(n);
+                for i in 0..n {
+                    // D0 is implied: D - D1 - D2 (the weights of theta^1..3 sum to b).
+                    let (mut d1, mut d2) = (0.0, 0.0);
+                    for j in 0..s {
+                        let u = self.k[j * n + i];
+                        d1 += w.method.interp[j * 3 + 1] * u;
+                        d2 += w.method.interp[j * 3 + 2] * u;
+                    }
+                    y0b[i] = y[i];
+                    db[i] = self.y_new[i] - y[i];
+                    bb[i] = -(d1 + d2);
+                    cb[i] = -d2;
+                    eb[i] = 0.0;
+                }
+            }
+
+            y.copy_from_slice(&self.y_new);
+            self.y_last.copy_from_slice(&self.y_new);
+            *t = t_new;
+            self.f_last_valid = true;
+            self.has_step = true;
+            self.t_prev = t0;
+            self.t_last = t_new;
+            self.h_last = h;
+            self.n_accept += 1;
+            return Ok(StepInfo {
+                t_prev: t0,
+                t_new,
+                h,
+                rejected_count: rejected,
+                evaluations: evals,
+            });
+        }
+    }
+}
