@@ -557,6 +557,29 @@ impl Integrator {
         self.n_reject
     }
 
+    /// Restricts the finite-difference Jacobian W of a Rosenbrock-W method to
+    /// the columns `columns` (the derivatives with respect to those states);
+    /// the other columns are taken as zero. A W-method keeps its order for
+    /// any W, so this changes only which modes are treated implicitly, and it
+    /// saves an evaluation per column left out; an empty range makes the step
+    /// the explicit order-3 Runge-Kutta method (alpha, b) with its embedded
+    /// order-2 estimate. The flight loop uses that on the rail, whose rest
+    /// condition switches the acceleration: a difference quotient across it
+    /// would put a spurious, huge entry into W.
+    /// No effect on explicit methods; the range is clipped to the dimension;
+    /// setting the range in use again keeps the Jacobian.
+    pub fn set_jacobian_columns(&mut self, columns: std::ops::Range<usize>) {
+        let n = self.dim;
+        if let Some(w) = self.rosenbrock.as_deref_mut() {
+            let columns = columns.start.min(n)..columns.end.min(n).max(columns.start.min(n));
+            if w.columns != columns {
+                w.columns = columns;
+                w.jacobian.fill(0.0);
+                w.forget_jacobian();
+            }
+        }
+    }
+
     /// Finite-difference Jacobians computed (Rosenbrock-W methods; 0 otherwise).
     /// Their evaluations are included in [`Integrator::evaluations`].
     pub fn jacobians(&self) -> u64 {

@@ -22,7 +22,7 @@ const JACOBIAN_MAX_AGE: u32 = 5;
 pub(super) struct RosenbrockWork {
     pub method: Transformed,
     /// Finite-difference Jacobian df/dy, row-major n x n.
-    jacobian: Vec<f64>,
+    pub jacobian: Vec<f64>,
     /// LU factors of I / (h gamma) - W, row-major, with the row pivots.
     lu: Vec<f64>,
     pivots: Vec<usize>,
@@ -37,6 +37,9 @@ pub(super) struct RosenbrockWork {
     /// Scratch for the Jacobian's columns.
     f_col: Vec<f64>,
     y_pert: Vec<f64>,
+    /// The columns of W that are computed; the others are zero (see
+    /// [`Integrator::set_jacobian_columns`]).
+    pub columns: std::ops::Range<usize>,
     /// Jacobians and LU decompositions computed (for the statistics).
     pub jacobians: u64,
     pub decompositions: u64,
@@ -56,6 +59,7 @@ impl RosenbrockWork {
             f0: vec![0.0; n],
             f_col: vec![0.0; n],
             y_pert: vec![0.0; n],
+            columns: 0..n,
             jacobians: 0,
             decompositions: 0,
         }
@@ -72,7 +76,7 @@ impl RosenbrockWork {
     fn compute_jacobian<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, y: &[f64]) -> SdpsResult<u32> {
         let n = y.len();
         self.y_pert.copy_from_slice(y);
-        for (col, &y_col) in y.iter().enumerate() {
+        for (col, &y_col) in y.iter().enumerate().take(self.columns.end).skip(self.columns.start) {
             let delta = (f64::EPSILON * y_col.abs().max(1e-5)).sqrt();
             self.y_pert[col] = y_col + delta;
             // The increment as represented, so that the quotient is exact in it.
@@ -87,7 +91,7 @@ impl RosenbrockWork {
         self.jacobian_age = 0;
         self.lu_valid = false;
         self.jacobians += 1;
-        Ok(n as u32)
+        Ok(self.columns.len() as u32)
     }
 
     /// LU decomposition with partial pivoting of I / (h gamma) - W. False if
@@ -178,7 +182,11 @@ impl Integrator {
         let w = self.rosenbrock.as_deref_mut().expect("a Rosenbrock-W integrator");
         let s = w.method.stages;
         w.f0.copy_from_slice(&self.k[..n]);
-        if !w.jacobian_valid || w.jacobian_age >= JACOBIAN_MAX_AGE {
+        if w.columns.is_empty() {
+            // W = 0: nothing to compute, and nothing to renew on a rejection.
+            w.jacobian_valid = true;
+            w.jacobian_age = 0;
+        } else if !w.jacobian_valid || w.jacobian_age >= JACOBIAN_MAX_AGE {
             let spent = w.compute_jacobian(sys, t0, y)?;
             evals += spent;
             self.n_eval += u64::from(spent);
@@ -286,7 +294,7 @@ impl Integrator {
                     )));
                 }
                 // A stale Jacobian may be what failed: take a fresh one once.
-                if w.jacobian_age > 0 {
+                if w.jacobian_age > 0 && !w.columns.is_empty() {
                     let spent = w.compute_jacobian(sys, t0, y)?;
                     evals += spent;
                     self.n_eval += u64::from(spent);
