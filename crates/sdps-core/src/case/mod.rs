@@ -655,13 +655,17 @@ pub enum StopCondition {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
-    /// "dopri45" (default, adaptive), "rk4" or "euler".
+    /// "ros34pw2" (default: the Rosenbrock-W method, adaptive, not held by the
+    /// weathercock oscillation's stability limit), "dopri45" (adaptive,
+    /// explicit), "rk4" or "euler" (fixed step).
     #[serde(default)]
     pub integrator: IntegratorKind,
     /// Step of the fixed-step methods (initial step of the adaptive one), s.
     #[serde(default = "default_step")]
     pub step_s: f64,
-    /// Relative and absolute error tolerances of the adaptive method.
+    /// Relative and absolute error tolerances of the adaptive methods. The
+    /// defaults (1e-6, 1e-4) hold apogee, impact point and maximum Mach within
+    /// 0.01 % of the converged answer (docs/validation/timestep-study.md).
     #[serde(default = "default_rtol")]
     pub rtol: f64,
     #[serde(default = "default_atol")]
@@ -688,13 +692,15 @@ fn default_step() -> f64 {
     0.01
 }
 fn default_rtol() -> f64 {
-    1e-8
-}
-fn default_atol() -> f64 {
     1e-6
 }
+fn default_atol() -> f64 {
+    1e-4
+}
+/// Under the canopy the Rosenbrock method's step is set by the tolerance
+/// alone, 3-10 s; 1 s held the parachute flight to 1,300 steps (395 at 10 s).
 fn default_max_step() -> f64 {
-    1.0
+    10.0
 }
 fn default_max_time() -> f64 {
     3600.0

@@ -49,6 +49,12 @@ const TIP_OFF_FALL_BACK_MARGIN_M: f64 = 1e-9;
 /// 665,000; a million keep a stiff or pathological case to seconds, not hours.
 const MAX_STEPS: u64 = 1_000_000;
 
+/// Spacing of the extra samples of the summary's extremes inside a step of
+/// the ascent, s: the extremes (margins, angle of attack, dynamic pressure,
+/// rates) are taken at step ends and on this grid, so they do not depend on
+/// how long the integrator's steps are (0.1-0.7 s for the Rosenbrock method).
+const EXTREMES_SAMPLE_S: f64 = 0.1;
+
 /// Most rows of a recorded history: 2 million rows of 52 columns are 0.8 GB.
 const MAX_HISTORY_ROWS: usize = 2_000_000;
 
@@ -433,6 +439,22 @@ impl<'a> Runner<'a> {
         }
     }
 
+    /// Extremes on the `EXTREMES_SAMPLE_S` grid strictly inside (t_prev, t_end),
+    /// from the dense output, until apogee (off the canopy).
+    fn track_inside_step(&mut self, integ: &Integrator, t_prev: f64, t_end: f64, scratch: &mut [f64]) {
+        if self.apogee_done || self.mode == Mode::Descent {
+            return;
+        }
+        let mut ts = ((t_prev / EXTREMES_SAMPLE_S).floor() + 1.0) * EXTREMES_SAMPLE_S;
+        while ts < t_end - 1e-9 {
+            if ts > t_prev + 1e-9 {
+                integ.dense(ts, scratch);
+                self.track_maxima(ts, scratch);
+            }
+            ts += EXTREMES_SAMPLE_S;
+        }
+    }
+
     /// The evaluation at (t, y): the cached one when the integrator's last call was there.
     fn evaluation_at(&self, t: f64, y: &[f64]) -> Evaluation {
         match self.last_eval.get() {
@@ -553,6 +575,15 @@ impl<'a> Runner<'a> {
             }
             let t_stop = self.next_scheduled(t);
             let t_prev = t;
+            // A Rosenbrock-W method is explicit on the rail (W = 0): the rail's
+            // rest condition switches the acceleration, and a difference quotient
+            // across it would put a spurious, huge entry into the Jacobian.
+            let implicit = if matches!(self.mode, Mode::Rail | Mode::TipOff) {
+                0..0
+            } else {
+                0..y.len()
+            };
+            integ.set_jacobian_columns(implicit);
             let step = match self.mode {
                 Mode::Free => integ.step(&mut self.six(), &mut t, &mut y, t_stop),
                 Mode::Rail => integ.step(&mut self.rail_system(), &mut t, &mut y, t_stop),
@@ -770,6 +801,7 @@ impl<'a> Runner<'a> {
 
             let t_end = hit.map(|h| h.0).unwrap_or(t);
             self.record_outputs(&integ, t_prev, t_end, &mut scratch);
+            self.track_inside_step(&integ, t_prev, t_end, &mut scratch);
             if let Some((th, event)) = hit {
                 integ.dense(th, &mut scratch);
                 t = th;
@@ -845,7 +877,7 @@ impl<'a> Runner<'a> {
         let remedy = if integ.is_adaptive() {
             "lower simulation.rtol/atol or simulation.max_step_s"
         } else {
-            "use integrator = \"dopri45\" (the default) or a smaller simulation.step_s"
+            "use integrator = \"ros34pw2\" (the default) or a smaller simulation.step_s"
         };
         Some(format!(
             "integration diverged at t = {t:.6} s: {what} after a step of {step_s:.3e} s; {remedy}"

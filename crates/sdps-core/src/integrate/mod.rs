@@ -99,14 +99,14 @@ pub enum IntegratorKind {
     /// Classic 4th-order Runge-Kutta, fixed step.
     #[serde(alias = "rk-4", alias = "runge-kutta-4")]
     Rk4,
-    /// Dormand-Prince 5(4) with error control and dense output (default).
-    #[default]
+    /// Dormand-Prince 5(4) with error control and dense output.
     #[serde(alias = "dopri5", alias = "rk45", alias = "dopri", alias = "dormand-prince")]
     Dopri45,
     /// Rang & Angermann's Rosenbrock-W method ROS34PW2: order 3(2), L-stable,
     /// error control and a cubic dense output; a finite-difference Jacobian
     /// kept over several steps. Not held by the stability limit of the
-    /// weathercock oscillation that caps the explicit methods' step.
+    /// weathercock oscillation that caps the explicit methods' step (default).
+    #[default]
     #[serde(alias = "rosenbrock", alias = "rosw")]
     Ros34pw2,
 }

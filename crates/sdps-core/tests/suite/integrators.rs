@@ -805,7 +805,9 @@ fn integrator_kind_deserialises_from_case_names() {
     assert_eq!(parse("rk45").unwrap(), IntegratorKind::Dopri45);
     assert!(parse("RK4").is_err());
     assert!(parse("leapfrog").is_err());
-    assert_eq!(IntegratorKind::default(), IntegratorKind::Dopri45);
+    assert_eq!(parse("ros34pw2").unwrap(), IntegratorKind::Ros34pw2);
+    assert_eq!(parse("rosenbrock").unwrap(), IntegratorKind::Ros34pw2);
+    assert_eq!(IntegratorKind::default(), IntegratorKind::Ros34pw2);
     assert_eq!(IntegratorKind::Rk4.to_string(), "rk4");
 
     // Settings: missing keys take their defaults.
