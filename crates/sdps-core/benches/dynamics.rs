@@ -8,6 +8,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use sdps_core::aero::{CoefficientScale, MachTable, TableAero};
 use sdps_core::dynamics::eom::{DynamicsOptions, Environment, SixDof};
+use sdps_core::dynamics::models::{AeroModel, MassModel, Propulsion};
 use sdps_core::dynamics::state::RigidBodyState;
 use sdps_core::dynamics::EarthFrame;
 use sdps_core::env::earth::Geodetic;
@@ -17,6 +18,22 @@ use sdps_core::integrate::{Integrator, IntegratorKind, IntegratorSettings, OdeSy
 use sdps_core::propulsion::curve::ThrustCurve;
 use sdps_core::vehicle::{MassProperties, PropellantPart, VehicleMass};
 use std::path::Path;
+
+/// CPU time of this thread, ns (/proc/thread-self/schedstat, first field):
+/// unlike the wall time it does not grow when other processes share the cores.
+fn thread_cpu_ns() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// CPU time per call of `f`, ns, over `n` calls (None off Linux).
+fn cpu_ns_per_call(n: u32, mut f: impl FnMut()) -> Option<f64> {
+    let start = thread_cpu_ns()?;
+    for _ in 0..n {
+        f();
+    }
+    Some((thread_cpu_ns()? - start) / f64::from(n))
+}
 
 const TABLE: &str = "mach,cd,cn_alpha_per_rad,cp_station_m,cmq\n\
 0.0,0.45,10.0,2.90,-40\n0.5,0.44,10.1,2.91,-40\n0.8,0.46,10.4,2.92,-41\n0.95,0.55,11.0,2.95,-42\n\
@@ -121,6 +138,83 @@ fn bench(c: &mut Criterion) {
     println!(
         "evaluations per RK4 step: {:.3}",
         integ.evaluations() as f64 / integ.accepted_steps() as f64
+    );
+
+    // The same on the thread's CPU clock, and the parts of one evaluation.
+    let n = 400_000;
+    let cpu = |name: &str, ns: Option<f64>| match ns {
+        Some(ns) => println!("CPU time per call, {name}: {ns:.0} ns"),
+        None => println!("CPU time per call, {name}: not available"),
+    };
+    cpu(
+        "rhs_evaluation",
+        cpu_ns_per_call(n, || {
+            sys.derivative(black_box(10.0), black_box(&y0), &mut dy).unwrap();
+        }),
+    );
+    cpu(
+        "rk4_step",
+        cpu_ns_per_call(n, || {
+            if t > 19.0 {
+                y.copy_from_slice(&y0);
+                t = 10.0;
+                integ.reset();
+            }
+            integ.step(&mut sys, &mut t, &mut y, 1e9).unwrap();
+        }),
+    );
+    let r = Vector3::new(y0[0], y0[1], y0[2]);
+    let v = Vector3::new(y0[3], y0[4], y0[5]);
+    cpu(
+        "earth frame (local)",
+        cpu_ns_per_call(n, || {
+            black_box(env.earth.local(black_box(10.0), &r, &v));
+        }),
+    );
+    let local = env.earth.local(10.0, &r, &v);
+    cpu(
+        "atmosphere",
+        cpu_ns_per_call(n, || {
+            black_box(env.atmosphere.at_unchecked(black_box(local.altitude_m)));
+        }),
+    );
+    cpu(
+        "gravitation",
+        cpu_ns_per_call(n, || {
+            black_box(env.earth.gravitation_inertial(&env.gravity, 10.0, black_box(&local)));
+        }),
+    );
+    let e = sys.evaluate(10.0, &y0, None);
+    let input = sdps_core::dynamics::models::AeroInput {
+        mach: e.mach,
+        airflow_body: e.airflow_body,
+        airspeed_m_s: e.airspeed_m_s,
+        dynamic_pressure_pa: e.dynamic_pressure_pa,
+        density_kg_m3: e.air.density_kg_m3,
+        viscosity_pa_s: e.air.viscosity_pa_s,
+        altitude_m: local.altitude_m,
+        omega_body_rad_s: e.omega_body_rad_s,
+        cg_body_m: e.mass.cg_body_m,
+        thrust_fraction: e.propulsion.thrust_fraction,
+    };
+    cpu(
+        "aerodynamics",
+        cpu_ns_per_call(n, || {
+            black_box(aero.evaluate(black_box(&input)));
+        }),
+    );
+    let mut d_extra = [0.0; 4];
+    cpu(
+        "propulsion",
+        cpu_ns_per_call(n, || {
+            black_box(motor.evaluate(black_box(10.0), &[], 70_000.0, &mut d_extra[..0]));
+        }),
+    );
+    cpu(
+        "mass",
+        cpu_ns_per_call(n, || {
+            black_box(mass.mass_at(black_box(10.0), &[], &e.propulsion));
+        }),
     );
 }
 

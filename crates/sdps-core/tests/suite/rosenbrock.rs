@@ -294,17 +294,18 @@ fn ros34pw2_lifts_the_step_cap_on_the_validation_vehicle() {
     let loose = validation_vehicle(IntegratorKind::Ros34pw2, 1e-4);
     let tight = validation_vehicle(IntegratorKind::Ros34pw2, 1e-6);
     // DOPRI5 takes about 780 steps at any rtol from 1e-4 to 1e-7, held by the
-    // weathercock oscillation; ROS34PW2 takes 151 at rtol 1e-4 (the ~150 s
-    // flight at max_step_s = 1 s) and twice as many at 1e-6, as its order
-    // predicts (h ~ rtol^(1/3): a factor 2.15 per decade).
+    // weathercock oscillation; ROS34PW2 takes 96 at rtol 1e-4 and 304 at 1e-6
+    // (docs/validation/timestep-study.md), about twice as many per decade as
+    // its order predicts (h ~ rtol^(1/3): a factor 2.15 per decade).
     assert!(loose.steps < 250, "{} steps at rtol 1e-4", loose.steps);
-    assert!(tight.steps > loose.steps, "{} vs {}", tight.steps, loose.steps);
+    assert!(tight.steps > 2 * loose.steps, "{} vs {}", tight.steps, loose.steps);
     let apogee = |s: &sdps_core::flight::Summary| s.apogee_agl_m.unwrap();
     let rel = |a: f64, b: f64| ((a - b) / b).abs();
-    // The convergence study's bar: within 0.01 % of the converged apogee at rtol 1e-6
-    // (measured 8e-6), and within 0.5 % at rtol 1e-4 (measured 1.0e-3, where
-    // DOPRI5 is off by 8e-3 after 771 steps).
+    // The convergence study's bar: within 0.01 % of the converged apogee and
+    // maximum Mach at rtol 1e-6 (measured 1.6e-6 and 4e-7), and within 0.1 %
+    // at rtol 1e-4 (measured 3.1e-4, where DOPRI5 is off by 8.8e-3 after 774
+    // steps).
     assert!(rel(apogee(&tight), apogee(&reference)) < 1e-4);
-    assert!(rel(apogee(&loose), apogee(&reference)) < 5e-3);
+    assert!(rel(apogee(&loose), apogee(&reference)) < 1e-3);
     assert!(rel(tight.max_mach, reference.max_mach) < 1e-4);
 }
