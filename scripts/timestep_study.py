@@ -1,7 +1,8 @@
 """Time-step study of the validation vehicle (the paper's Fig. 14).
 
 Flies examples/validation-vehicle.toml with explicit Euler and classic RK4 at
-fixed steps, and with the adaptive Dormand-Prince 5(4) at several tolerances,
+fixed steps, and with the adaptive Dormand-Prince 5(4) and the Rosenbrock-W
+method ROS34PW2 (the default) at several tolerances,
 and reports the apogee error against a converged reference (RK4 at 0.25 ms,
 checked against Dormand-Prince at rtol 1e-12). Writes
 docs/validation/timestep-study.csv and prints a table.
@@ -52,6 +53,8 @@ def main() -> None:
         rows.append(("rk4", dt, None, *fly("rk4", step_s=dt)))
     for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]:
         rows.append(("dopri45", None, rtol, *fly("dopri45", rtol=rtol)))
+    for rtol in [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]:
+        rows.append(("ros34pw2", None, rtol, *fly("ros34pw2", rtol=rtol)))
     out = ROOT / "docs" / "validation" / "timestep-study.csv"
     with out.open("w", newline="") as f:
         w = csv.writer(f)
