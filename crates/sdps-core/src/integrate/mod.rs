@@ -3,9 +3,13 @@
 //! * [`OdeSystem`]: the right-hand side `dy/dt = f(t, y)`.
 //! * [`ButcherTableau`]: explicit Runge-Kutta methods as data
 //!   ([`EULER`], [`RK4`], [`DORMAND_PRINCE_54`]).
+//! * [`RosenbrockW`]: linearly implicit Rosenbrock-W methods as data
+//!   ([`ROS34PW2`], the default of a case: L-stable, so its step is not held
+//!   by the weathercock oscillation that caps the explicit methods' step;
+//!   docs/models/integrators.md).
 //! * [`Integrator`]: a one-step driver with fixed steps (Euler, RK4) or
-//!   error-controlled steps (DOPRI5), dense output on the last step, and
-//!   event location ([`Integrator::locate_event`]).
+//!   error-controlled steps (DOPRI5, ROS34PW2), dense output on the last
+//!   step, and event location ([`Integrator::locate_event`]).
 //!
 //! This is the simulator's hot path, so the integrator allocates all its work
 //! buffers once in [`Integrator::new`]; [`Integrator::step`], [`Integrator::dense`]
