@@ -3,9 +3,13 @@
 //! * [`OdeSystem`]: the right-hand side `dy/dt = f(t, y)`.
 //! * [`ButcherTableau`]: explicit Runge-Kutta methods as data
 //!   ([`EULER`], [`RK4`], [`DORMAND_PRINCE_54`]).
+//! * [`RosenbrockW`]: linearly implicit Rosenbrock-W methods as data
+//!   ([`ROS34PW2`], the default of a case: L-stable, so its step is not held
+//!   by the weathercock oscillation that caps the explicit methods' step;
+//!   docs/models/integrators.md).
 //! * [`Integrator`]: a one-step driver with fixed steps (Euler, RK4) or
-//!   error-controlled steps (DOPRI5), dense output on the last step, and
-//!   event location ([`Integrator::locate_event`]).
+//!   error-controlled steps (DOPRI5, ROS34PW2), dense output on the last
+//!   step, and event location ([`Integrator::locate_event`]).
 //!
 //! This is the simulator's hot path, so the integrator allocates all its work
 //! buffers once in [`Integrator::new`]; [`Integrator::step`], [`Integrator::dense`]
@@ -35,10 +39,12 @@
 //! ```
 
 mod events;
+mod rosenbrock;
 mod stepper;
 mod tableau;
 
 pub use events::{find_crossing, Direction, EventHit, DEFAULT_EVENT_TOL_S};
+pub use rosenbrock::{RosenbrockW, ROS34PW2};
 pub use stepper::{Integrator, StepInfo};
 pub use tableau::{ButcherTableau, DORMAND_PRINCE_54, EULER, RK4};
 
@@ -97,10 +103,16 @@ pub enum IntegratorKind {
     /// Classic 4th-order Runge-Kutta, fixed step.
     #[serde(alias = "rk-4", alias = "runge-kutta-4")]
     Rk4,
-    /// Dormand-Prince 5(4) with error control and dense output (default).
-    #[default]
+    /// Dormand-Prince 5(4) with error control and dense output.
     #[serde(alias = "dopri5", alias = "rk45", alias = "dopri", alias = "dormand-prince")]
     Dopri45,
+    /// Rang & Angermann's Rosenbrock-W method ROS34PW2: order 3(2), L-stable,
+    /// error control and a cubic dense output; a finite-difference Jacobian
+    /// kept over several steps. Not held by the stability limit of the
+    /// weathercock oscillation that caps the explicit methods' step (default).
+    #[default]
+    #[serde(alias = "rosenbrock", alias = "rosw")]
+    Ros34pw2,
 }
 
 impl IntegratorKind {
@@ -110,6 +122,16 @@ impl IntegratorKind {
             IntegratorKind::Euler => &EULER,
             IntegratorKind::Rk4 => &RK4,
             IntegratorKind::Dopri45 => &DORMAND_PRINCE_54,
+            // A W-method with W = 0 is this explicit method (see `RosenbrockW`).
+            IntegratorKind::Ros34pw2 => &ROS34PW2.explicit,
+        }
+    }
+
+    /// The Rosenbrock-W coefficients, for the linearly implicit methods.
+    pub fn rosenbrock(self) -> Option<&'static RosenbrockW> {
+        match self {
+            IntegratorKind::Ros34pw2 => Some(&ROS34PW2),
+            _ => None,
         }
     }
 
@@ -124,6 +146,7 @@ impl IntegratorKind {
             IntegratorKind::Euler => "euler",
             IntegratorKind::Rk4 => "rk4",
             IntegratorKind::Dopri45 => "dopri45",
+            IntegratorKind::Ros34pw2 => "ros34pw2",
         }
     }
 }

@@ -28,6 +28,7 @@ mod nasa_check_cases;
 mod parallel_stages;
 mod pods;
 mod propulsion_models;
+mod rosenbrock;
 mod staging;
 mod turbulence;
 mod vehicle_config;
