@@ -94,10 +94,9 @@ def sphere_mc(tmp_path):
 
 
 def vehicle_case(tmp_path: Path, extra: str, parachute: bool = False) -> Path:
-    """The validation vehicle at a looser tolerance, with its aero table path made absolute."""
+    """The validation vehicle (at the default tolerance), with its aero table path made absolute."""
     src = EXAMPLES / ("validation-vehicle-parachute.toml" if parachute else "validation-vehicle.toml")
     text = src.read_text().replace('table = "aero/', f'table = "{EXAMPLES}/aero/')
-    text = text.replace("rtol = 1e-8", "rtol = 1e-6").replace("atol = 1e-6", "atol = 1e-3")
     return write_case(tmp_path, text + "\n" + extra, "vehicle.toml")
 
 

@@ -62,11 +62,12 @@ def timestep(ctx: Context, r: CaseResult) -> None:
     r.data["reference_apogee_m"] = reference
     sweeps = {"euler": [0.005, 0.002, 0.001] if ctx.quick else [0.02, 0.01, 0.005, 0.002, 0.001, 0.0005],
               "rk4": [0.2, 0.1, 0.01] if ctx.quick else [0.5, 0.2, 0.1, 0.05, 0.02, 0.01],
-              "dopri45": [1e-6, 1e-8] if ctx.quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]}
+              "dopri45": [1e-6, 1e-8] if ctx.quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10],
+              "ros34pw2": [1e-6] if ctx.quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8]}
     rows = []
     for integrator, values in sweeps.items():
         for v in values:
-            kw = {"rtol": v} if integrator == "dopri45" else {"step_s": v}
+            kw = {"rtol": v} if integrator in ("dopri45", "ros34pw2") else {"step_s": v}
             apogee, _, steps, _, wall = study.fly(integrator, **kw)
             rows.append({"integrator": integrator, **kw, "apogee_agl_m": apogee, "steps": steps, "wall_s": wall,
                          "error_rel": (apogee - reference) / reference if math.isfinite(apogee) else None})
@@ -79,8 +80,11 @@ def timestep(ctx: Context, r: CaseResult) -> None:
                                (("rk4", 0.1), "RK4 at 0.1 s", "the paper: RK4 is step-independent below 0.01 s "
                                 "(sdps already at 0.1 s: its stability limit is ~0.15 s, "
                                 "docs/validation/timestep-study.md)"),
-                               (("dopri45", 1e-8), "Dormand-Prince 5(4) at rtol 1e-8 (the default)",
-                                "sdps's accuracy target for the default integrator (0.1 % of apogee)")):
+                               (("dopri45", 1e-8), "Dormand-Prince 5(4) at rtol 1e-8 (the former default)",
+                                "sdps's accuracy target for an adaptive integrator (0.1 % of apogee)"),
+                               (("ros34pw2", 1e-6), "Rosenbrock-W ROS34PW2 at rtol 1e-6 (the default)",
+                                "the convergence study behind the default (docs/validation/timestep-study.md): "
+                                "apogee within 0.01 % of the converged answer")):
         row = pick[key]
         r.check(f"apogee, {label}", row["apogee_agl_m"], reference, source=source, tolerance=1e-5, unit="m",
                 relative=True, justification=why)
@@ -92,7 +96,7 @@ def plot_timestep(path: Path, rows: list[dict]) -> Path:
     import matplotlib.pyplot as plt
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
-    for integrator in ("euler", "rk4"):
+    for integrator in ("euler", "rk4"):  # fixed steps (the adaptive ones are on the tolerance panel)
         pts = [(row["step_s"], abs(row["error_rel"])) for row in rows
                if row["integrator"] == integrator and row["error_rel"] is not None]
         if pts:
@@ -101,12 +105,15 @@ def plot_timestep(path: Path, rows: list[dict]) -> Path:
     a.axhline(1e-5, color="r", ls="--", lw=0.8, label="1e-5")
     a.set(xlabel="time step (s)", ylabel="|apogee error| / apogee", title="fixed-step integrators (Fig. 14)")
     a.legend(fontsize=8)
-    pts = [(row["rtol"], abs(row["error_rel"])) for row in rows if row["integrator"] == "dopri45"]
-    if pts:
-        x, y = zip(*pts)
-        b.loglog(x, np.maximum(y, 1e-12), "o-", color="k", label="dopri45")
+    for integrator, colour in (("dopri45", "k"), ("ros34pw2", "C2")):
+        pts = [(row["rtol"], abs(row["error_rel"])) for row in rows
+               if row["integrator"] == integrator and row["error_rel"] is not None]
+        if pts:
+            x, y = zip(*pts)
+            b.loglog(x, np.maximum(y, 1e-12), "o-", color=colour, label=integrator)
     b.axhline(1e-5, color="r", ls="--", lw=0.8)
-    b.set(xlabel="rtol", ylabel="|apogee error| / apogee", title="adaptive Dormand-Prince 5(4)")
+    b.set(xlabel="rtol", ylabel="|apogee error| / apogee", title="adaptive: Dormand-Prince 5(4), ROS34PW2")
+    b.legend(fontsize=8)
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path
