@@ -24,7 +24,13 @@ def ballistic():
 
 @pytest.fixture(scope="module")
 def parachute():
-    return sdps.simulate(PARACHUTE)
+    # Newton's law is checked below on finite differences of the recorded speeds: at the default
+    # tolerance (rtol 1e-6) the cubic dense output between the integrator's up-to-10 s steps under the
+    # canopy carries a derivative error of ~2e-4 at a few step joints, above the check's 1e-4; at
+    # rtol 1e-8 the steps are short enough for the identity to hold everywhere.
+    case = tomllib.loads(PARACHUTE.read_text())
+    case.setdefault("simulation", {}).update(rtol=1e-8, atol=1e-6)
+    return sdps.simulate(sdps.load_case(case, base_dir=PARACHUTE.parent))
 
 
 def test_validation_vehicle_summary(ballistic):
@@ -85,10 +91,11 @@ def test_terminal_descent_speed_under_parachute(parachute):
     a = np.gradient(v, canopy["time_s"].to_numpy())
     np.testing.assert_allclose(v[1:-1], (terminal * np.sqrt(1.0 - a / g))[1:-1], rtol=1e-4)
     # Where the descent is nearly steady (|a| < 1e-3 g: the lower kilometres) the plain
-    # terminal-speed law holds to a/(2g) < 5e-4.
+    # terminal-speed law holds to 1 - sqrt(1 - 1e-3) = 5.0013e-4 (a/(2g) and its second-order term);
+    # 5.1e-4 with the central differences' error.
     steady = np.abs(a) < 1e-3 * g
     assert steady.sum() > 1000
-    np.testing.assert_allclose(v[steady], terminal[steady], rtol=5e-4)
+    np.testing.assert_allclose(v[steady], terminal[steady], rtol=5.1e-4)
 
 
 def test_case_as_dict_and_result_files(tmp_path):
