@@ -70,6 +70,16 @@ def case_schema() -> dict:
     return json.loads(_core.case_schema())
 
 
+def _history_frame(raw: dict) -> pd.DataFrame:
+    """The history DataFrame of a raw flight: its columns are the arrays the core
+    produced (one numpy array per column, owning the Rust buffer), taken into the
+    frame without a copy; the phase codes become a categorical of the phase names."""
+    columns = raw["history"]
+    phases = pd.Categorical.from_codes(columns["phase"].astype(np.int8), categories=list(raw["phases"]))
+    data = {name: (phases if name == "phase" else columns[name]) for name in raw["columns"]}
+    return pd.DataFrame(data, copy=False)
+
+
 class Flight:
     """A simulated flight.
 
@@ -93,10 +103,7 @@ class Flight:
         self.events: list = json.loads(raw["events"])
         self.end_reason: str = raw["end_reason"]
         self.failed: bool = bool(raw["failed"])
-        history = pd.DataFrame(np.asarray(raw["data"]), columns=list(raw["columns"]))
-        phases = list(raw["phases"])
-        history["phase"] = pd.Categorical.from_codes(history["phase"].astype(int), categories=phases)
-        self.history: pd.DataFrame = history
+        self.history: pd.DataFrame = _history_frame(raw)
         self.bodies: list[Flight] = [Flight(b, json.loads(b["summary"]).get("name", "")) for b in raw.get("bodies", [])]
 
     @classmethod

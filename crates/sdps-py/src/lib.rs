@@ -343,10 +343,11 @@ fn case_schema() -> String {
     Case::json_schema()
 }
 
-/// Flies a case. Returns a dict: `columns` (names), `data` (rows x columns
-/// array), `summary` and `events` (JSON text), `end_reason`, `phases` (names by
-/// code), `failed`, and `bodies`: a staged flight's dropped stages, each a dict
-/// of the same keys.
+/// Flies a case. Returns a dict: `columns` (names, in order), `history` (dict
+/// name -> 1-D float array, each array the Rust column itself, handed over
+/// without a copy), `summary` and `events` (JSON text), `end_reason`, `phases`
+/// (names by code), `failed`, and `bodies`: a staged flight's dropped stages,
+/// each a dict of the same keys.
 #[pyfunction]
 #[pyo3(signature = (case, record=true))]
 fn simulate<'py>(py: Python<'py>, case: &PyCase, record: bool) -> PyResult<Bound<'py, PyDict>> {
@@ -357,35 +358,38 @@ fn simulate<'py>(py: Python<'py>, case: &PyCase, record: bool) -> PyResult<Bound
         let staged = sdps_core::build::stages::staged_setup(&case.inner).map_err(to_py_err)?;
         py.allow_threads(|| staged.run(record))
     };
-    flight_dict(py, &flight)
+    flight_dict(py, flight)
 }
 
-fn flight_dict<'py>(py: Python<'py>, flight: &sdps_core::flight::Flight) -> PyResult<Bound<'py, PyDict>> {
-    let rows = flight.history.rows.len();
-    let flat: Vec<f64> = flight.history.rows.iter().flat_map(|r| r.iter().copied()).collect();
-    let data = numpy::ndarray::Array2::from_shape_vec((rows, history::WIDTH), flat).expect("rows x width");
+fn flight_dict(py: Python<'_>, flight: sdps_core::flight::Flight) -> PyResult<Bound<'_, PyDict>> {
+    let sdps_core::flight::Flight {
+        history,
+        events,
+        summary,
+        end_reason,
+        bodies,
+        ..
+    } = flight;
     let d = PyDict::new(py);
     d.set_item("columns", history::COLUMNS.to_vec())?;
-    d.set_item("data", data.into_pyarray(py))?;
-    d.set_item(
-        "summary",
-        serde_json::to_string(&flight.summary).expect("summary serialises"),
-    )?;
-    d.set_item(
-        "events",
-        serde_json::to_string(&flight.events).expect("events serialise"),
-    )?;
-    d.set_item("end_reason", flight.end_reason.describe())?;
+    // Each column moves into a numpy array that owns the Rust buffer (no copy, no per-row work).
+    let columns = PyDict::new(py);
+    for (name, values) in history::COLUMNS.iter().zip(history.into_columns()) {
+        columns.set_item(name, values.into_pyarray(py))?;
+    }
+    d.set_item("history", columns)?;
+    d.set_item("summary", serde_json::to_string(&summary).expect("summary serialises"))?;
+    d.set_item("events", serde_json::to_string(&events).expect("events serialise"))?;
+    d.set_item("end_reason", end_reason.describe())?;
     d.set_item(
         "phases",
         [Phase::Rail, Phase::Powered, Phase::Coast, Phase::UnderCanopy]
             .map(Phase::name)
             .to_vec(),
     )?;
-    d.set_item("failed", matches!(flight.end_reason, EndReason::Failed(_)))?;
-    let bodies = flight
-        .bodies
-        .iter()
+    d.set_item("failed", matches!(end_reason, EndReason::Failed(_)))?;
+    let bodies = bodies
+        .into_iter()
         .map(|b| flight_dict(py, b))
         .collect::<PyResult<Vec<_>>>()?;
     d.set_item("bodies", bodies)?;

@@ -1,5 +1,7 @@
-//! The recorded time history: one row of derived quantities per output time,
-//! stored column-major-friendly as fixed-width rows with named columns.
+//! The recorded time history: the derived quantities of each output time,
+//! stored in columns (one `Vec<f64>` per named column), so that a column is
+//! contiguous and the whole history is handed over (to numpy, to a file
+//! writer) one column at a time without regrouping rows.
 
 use crate::dynamics::eom::Evaluation;
 use crate::env::earth::{self, EarthShape, Geodetic};
@@ -209,29 +211,96 @@ pub fn relative_acceleration(e: &Evaluation, omega_earth_rad_s: f64) -> Vector3<
     e.acceleration_inertial_m_s2 - 2.0 * w.cross(&v_rel_i) - w.cross(&w.cross(&r_i))
 }
 
-/// The recorded rows.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// The recorded history: [`WIDTH`] columns of equal length, in [`COLUMNS`] order.
+#[derive(Debug, Clone, PartialEq)]
 pub struct History {
-    pub rows: Vec<[f64; WIDTH]>,
+    columns: Vec<Vec<f64>>,
+}
+
+impl Default for History {
+    fn default() -> Self {
+        History {
+            columns: vec![Vec::new(); WIDTH],
+        }
+    }
 }
 
 impl History {
+    /// An empty history with room for `rows` rows in every column.
+    pub fn with_capacity(rows: usize) -> Self {
+        History {
+            columns: (0..WIDTH).map(|_| Vec::with_capacity(rows)).collect(),
+        }
+    }
+
+    /// Appends a row (one value per column).
     pub fn push(&mut self, r: [f64; WIDTH]) {
-        self.rows.push(r);
+        for (col, v) in self.columns.iter_mut().zip(r) {
+            col.push(v);
+        }
     }
+
+    /// Replaces the last row (an event row at an output time); pushes when empty.
+    pub fn replace_last(&mut self, r: [f64; WIDTH]) {
+        if self.is_empty() {
+            return self.push(r);
+        }
+        for (col, v) in self.columns.iter_mut().zip(r) {
+            *col.last_mut().expect("a row") = v;
+        }
+    }
+
+    /// Number of rows.
     pub fn len(&self) -> usize {
-        self.rows.len()
+        self.columns[0].len()
     }
+
     pub fn is_empty(&self) -> bool {
-        self.rows.is_empty()
+        self.len() == 0
     }
-    /// One column as a vector.
-    pub fn column(&self, name: &str) -> Vec<f64> {
-        let c = column(name);
-        self.rows.iter().map(|r| r[c]).collect()
+
+    /// One column by name.
+    pub fn column(&self, name: &str) -> &[f64] {
+        &self.columns[column(name)]
     }
+
+    /// One column by index (see [`column`]).
+    pub fn column_at(&self, index: usize) -> &[f64] {
+        &self.columns[index]
+    }
+
+    /// One column by index, to change in place (a dropped stage's stations).
+    pub fn column_at_mut(&mut self, index: usize) -> &mut [f64] {
+        &mut self.columns[index]
+    }
+
+    /// All columns, in [`COLUMNS`] order.
+    pub fn columns(&self) -> &[Vec<f64>] {
+        &self.columns
+    }
+
+    /// The columns, moved out (for a handover without copies).
+    pub fn into_columns(self) -> Vec<Vec<f64>> {
+        self.columns
+    }
+
+    /// Row `i`, gathered from the columns.
+    pub fn row(&self, i: usize) -> [f64; WIDTH] {
+        std::array::from_fn(|c| self.columns[c][i])
+    }
+
+    /// Every row, gathered from the columns (a copy: for tests and row-wise reading).
+    pub fn rows(&self) -> Vec<[f64; WIDTH]> {
+        (0..self.len()).map(|i| self.row(i)).collect()
+    }
+
     /// The last row.
-    pub fn last(&self) -> Option<&[f64; WIDTH]> {
-        self.rows.last()
+    pub fn last(&self) -> Option<[f64; WIDTH]> {
+        (!self.is_empty()).then(|| self.row(self.len() - 1))
+    }
+
+    /// Time of the last row, s.
+    pub fn last_time_s(&self) -> Option<f64> {
+        self.columns[0].last().copied()
     }
 }

@@ -375,8 +375,8 @@ impl<'a> Runner<'a> {
             // An event row replaces an output row at the same instant, so the
             // history's times stay strictly increasing.
             let r = self.row(t, y);
-            match self.history.rows.last_mut() {
-                Some(last) if (last[0] - t).abs() < 1e-9 => *last = r,
+            match self.history.last_time_s() {
+                Some(last_t) if (last_t - t).abs() < 1e-9 => self.history.replace_last(r),
                 _ => self.history.push(r),
             }
         }
@@ -889,7 +889,7 @@ impl<'a> Runner<'a> {
             s.impact_speed_m_s = Some(e.local.v_rel_ned_m_s.norm());
         }
         if self.record {
-            let last_t = self.history.last().map(|r| r[0]).unwrap_or(-1.0);
+            let last_t = self.history.last_time_s().unwrap_or(-1.0);
             if (last_t - t).abs() > 1e-9 {
                 let r = history::row(&e, self.phase(t), &self.setup.pad, self.setup.env.earth.omega_rad_s());
                 self.history.push(r);

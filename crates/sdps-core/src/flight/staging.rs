@@ -121,8 +121,8 @@ impl StagedSetup {
             // Its stations as the case gives them (from the upper stage's nose tip).
             for name in ["cg_station_m", "cp_station_m"] {
                 let c = super::history::column(name);
-                for row in &mut body.history.rows {
-                    row[c] += self.dropped_origin_m[k];
+                for station in body.history.column_at_mut(c) {
+                    *station += self.dropped_origin_m[k];
                 }
             }
             flight.bodies.push(body);

@@ -402,7 +402,7 @@ fn in_flight_the_damping_follows_the_moving_cg() {
     let c = |name: &str| history::column(name);
     let rail_exit = flight.summary.rail_exit_time_s.unwrap();
     let (mut cg_min, mut cg_max, mut checked, mut discriminating) = (f64::MAX, f64::MIN, 0, 0);
-    for row in &flight.history.rows {
+    for row in &flight.history.rows() {
         if row[c("phase")] != 1.0 || row[c("time_s")] < rail_exit + 0.5 {
             continue;
         }

@@ -120,15 +120,15 @@ fn a_table_is_an_explicit_override_and_says_so() {
     let rail_exit = flight.summary.rail_exit_time_s.unwrap();
     let row = flight
         .history
-        .rows
-        .iter()
+        .rows()
+        .into_iter()
         .find(|r| (r[time] - rail_exit).abs() < 1e-12)
         .expect("an event row at rail exit");
     let at_exit = flight.summary.static_margin_at_rail_exit_cal.unwrap();
     assert!((row[margin] - at_exit).abs() < 1e-9, "{} vs {at_exit}", row[margin]);
     let powered: Vec<f64> = flight
         .history
-        .rows
+        .rows()
         .iter()
         .filter(|r| r[phase] == 1.0 && r[time] > rail_exit)
         .map(|r| r[margin])

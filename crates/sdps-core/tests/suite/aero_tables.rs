@@ -280,7 +280,7 @@ fn flights_record_the_time_spent_outside_the_table() {
     let above: f64 = {
         // Time above Mach 0.5 from the recorded history (0.1 s spacing).
         let mach = sdps_core::flight::history::column("mach");
-        let rows = &f.history.rows;
+        let rows = &f.history.rows();
         rows.windows(2)
             .filter(|w| w[1][mach] > 0.5)
             .map(|w| w[1][0] - w[0][0])

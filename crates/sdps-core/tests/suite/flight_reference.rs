@@ -167,8 +167,8 @@ fn a_vehicle_that_lifts_late_and_burns_out_on_the_rail_falls_back_to_its_foot() 
     let t_end = flight.summary.flight_time_s;
     assert!(t_end > 10.0 && t_end < 11.0, "{t_end}");
     let agl = sdps_core::flight::history::column("altitude_agl_m");
-    let lowest = flight.history.rows.iter().map(|r| r[agl]).fold(f64::MAX, f64::min);
-    let highest = flight.history.rows.iter().map(|r| r[agl]).fold(f64::MIN, f64::max);
+    let lowest = flight.history.rows().iter().map(|r| r[agl]).fold(f64::MAX, f64::min);
+    let highest = flight.history.rows().iter().map(|r| r[agl]).fold(f64::MIN, f64::max);
     assert!(lowest > -1e-6, "below the pad: {lowest} m");
     assert!(highest > 1e-4 && highest < 0.01, "rose {highest} m");
 }

@@ -60,7 +60,7 @@ fn snapshot(case_path: &Path) -> Value {
     let time = history::column("time_s");
     let thinned: Vec<Value> = flight
         .history
-        .rows
+        .rows()
         .iter()
         .filter(|r| (r[time] - r[time].round()).abs() < 1e-9)
         .map(|r| Value::from(r.to_vec()))

@@ -181,13 +181,13 @@ fn flight_integrates_the_motor_with_its_events() {
     let fuel_used = g.fuel_mass_kg(g.initial_port_radius_m) - g.fuel_mass_kg(y[n + 2]);
     assert!(rel(fuel_used, y[n + 5]) < 1e-6, "{fuel_used} vs {}", y[n + 5]);
     // Impulse: the integrated state against the recorded history's thrust.
-    let h = &flight.history;
+    let h = flight.history.rows();
     let (ti, fi) = (
         sdps_core::flight::history::column("time_s"),
         sdps_core::flight::history::column("thrust_n"),
     );
     let mut quad = 0.0;
-    for w in h.rows.windows(2) {
+    for w in h.windows(2) {
         if w[1][ti] > w[0][ti] {
             quad += 0.5 * (w[0][fi] + w[1][fi]) * (w[1][ti] - w[0][ti]);
         }
@@ -201,7 +201,7 @@ fn flight_integrates_the_motor_with_its_events() {
     );
     let ae = std::f64::consts::PI * 0.062f64.powi(2) / 4.0;
     let mut compared = 0;
-    for r in &h.rows {
+    for r in &h {
         let t = r[ti];
         if t <= 1.0 || t > tb - 0.1 || (t * 10.0 - (t * 10.0).round()).abs() > 1e-6 {
             continue;
@@ -217,12 +217,12 @@ fn flight_integrates_the_motor_with_its_events() {
     }
     assert!(compared > 200, "{compared}");
     // The vehicle's mass follows the motor: full at lift-off, dry + leftover vapour at the end.
-    let m0 = h.rows[0][mi];
+    let m0 = h[0][mi];
     assert!(
         rel(m0, 36.0 + 30.0 + g.fuel_mass_kg(g.initial_port_radius_m)) < 1e-12,
         "{m0}"
     );
-    let m_end = h.rows.last().unwrap()[mi];
+    let m_end = h.last().unwrap()[mi];
     assert!(
         rel(m_end, 36.0 + 30.0 - y[n + 4] + g.fuel_mass_kg(y[n + 2])) < 1e-9,
         "{m_end}"

@@ -404,7 +404,7 @@ fn the_guides_leave_where_rocketpy_says_and_the_tip_off_rate_has_the_closed_form
     let row = |time: f64| {
         flight
             .history
-            .rows
+            .rows()
             .iter()
             .find(|r| (r[0] - time).abs() < 1e-12)
             .copied()

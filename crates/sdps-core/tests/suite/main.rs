@@ -16,6 +16,7 @@ mod env_reference;
 mod fin_components;
 mod flight_reference;
 mod golden;
+mod history_columns;
 mod hybrid_motor;
 mod integrators;
 mod launch_tipoff;

@@ -98,7 +98,7 @@ fn a_ring_of_four_flies_as_one_motor_of_four_times_the_thrust() {
     // A symmetric ring turns nothing.
     let p = f
         .history
-        .rows
+        .rows()
         .iter()
         .map(|r| r[column("q_deg_s")].abs())
         .fold(0.0, f64::max);
@@ -139,7 +139,7 @@ fn an_off_axis_motor_turns_the_vehicle_by_its_moment_about_the_cg() {
     let (_, c, i) = composite(mp, station, r);
     let arm = Vector3::new(-exit, r, 0.0) - c;
     let omega_dot = i.try_inverse().unwrap() * arm.cross(&Vector3::new(thrust, 0.0, 0.0));
-    let last = f.history.rows.last().unwrap();
+    let last = f.history.last().unwrap();
     let got = Vector3::new(
         last[column("p_deg_s")],
         last[column("q_deg_s")],
@@ -169,7 +169,7 @@ fn a_ring_burning_propellant_at_the_ring_keeps_its_roll_rate() {
     ));
     // The roll inertia falls by 4 x 0.5 kg x 0.06^2 = 7.2e-3 of 0.05 + that
     // (13 %): without the nozzles' spread the roll rate would rise 15 %.
-    let p_end = f.history.rows.last().unwrap()[column("p_deg_s")];
+    let p_end = f.history.last().unwrap()[column("p_deg_s")];
     assert!((p_end - 360.0).abs() < 1e-6 * 360.0, "roll rate {p_end} deg/s");
 }
 
@@ -192,8 +192,8 @@ fn motors_light_at_a_burnout_plus_a_delay_and_at_an_altitude() {
     // reaches 300 m at t_h; the third lights 0.5 s later.
     let row = f
         .history
-        .rows
-        .iter()
+        .rows()
+        .into_iter()
         .find(|r| (r[0] - second_out).abs() < 1e-9)
         .unwrap();
     let (z0, w) = (row[column("altitude_agl_m")], -row[column("v_down_m_s")]);

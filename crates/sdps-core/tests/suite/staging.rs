@@ -13,7 +13,6 @@ use std::path::Path;
 
 use sdps_core::build;
 use sdps_core::case::Case;
-use sdps_core::flight::history::column;
 use sdps_core::flight::Flight;
 
 const G: f64 = 9.80665;
@@ -106,13 +105,13 @@ output_step_s = 0.05
 }
 
 fn value(f: &Flight, row: usize, name: &str) -> f64 {
-    f.history.rows[row][column(name)]
+    f.history.column(name)[row]
 }
 
 /// The row of `f` at time t (an event row, or the first output row there).
 fn row_at(f: &Flight, t: f64) -> usize {
     f.history
-        .rows
+        .rows()
         .iter()
         .position(|r| (r[0] - t).abs() < 1e-9)
         .expect("a row at the time")
