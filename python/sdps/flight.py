@@ -70,14 +70,31 @@ def case_schema() -> dict:
     return json.loads(_core.case_schema())
 
 
+#: The history's column labels, built once (a DataFrame reuses an Index and its lookup table).
+_COLUMN_INDEX: dict[tuple, pd.Index] = {}
+_PHASE_DTYPES: dict[tuple, pd.CategoricalDtype] = {}
+
+
 def _history_frame(raw: dict) -> pd.DataFrame:
-    """The history DataFrame of a raw flight: its columns are the arrays the core
-    produced (one numpy array per column, owning the Rust buffer), taken into the
-    frame without a copy; the phase codes become a categorical of the phase names."""
+    """The history DataFrame of a raw flight. The core hands over its buffer as one
+    (columns x rows) array, each column contiguous; the frame takes it as one block
+    without a copy. The phase codes become a categorical of the phase names."""
+    names, phases = tuple(raw["columns"]), tuple(raw["phases"])
+    index = _COLUMN_INDEX.get(names)
+    if index is None:
+        index = _COLUMN_INDEX.setdefault(names, pd.Index(names))
+    dtype = _PHASE_DTYPES.get(phases)
+    if dtype is None:
+        dtype = _PHASE_DTYPES.setdefault(phases, pd.CategoricalDtype(list(phases)))
     columns = raw["history"]
-    phases = pd.Categorical.from_codes(columns["phase"].astype(np.int8), categories=list(raw["phases"]))
-    data = {name: (phases if name == "phase" else columns[name]) for name in raw["columns"]}
-    return pd.DataFrame(data, copy=False)
+    frame = pd.DataFrame(columns.T, columns=index, copy=False)
+    codes = columns[names.index("phase")].astype(np.int8)
+    # The codes come from the core's Phase enum (0..3), so they need no check.
+    try:
+        frame["phase"] = pd.Categorical.from_codes(codes, dtype=dtype, validate=False)
+    except TypeError:  # pandas < 2.1 has no `validate`
+        frame["phase"] = pd.Categorical.from_codes(codes, dtype=dtype)
+    return frame
 
 
 class Flight:

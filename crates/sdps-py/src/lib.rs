@@ -343,9 +343,9 @@ fn case_schema() -> String {
     Case::json_schema()
 }
 
-/// Flies a case. Returns a dict: `columns` (names, in order), `history` (dict
-/// name -> 1-D float array, each array the Rust column itself, handed over
-/// without a copy), `summary` and `events` (JSON text), `end_reason`, `phases`
+/// Flies a case. Returns a dict: `columns` (names, in order), `history` (a
+/// float array of columns x rows, each column contiguous, owning the Rust
+/// buffer), `summary` and `events` (JSON text), `end_reason`, `phases`
 /// (names by code), `failed`, and `bodies`: a staged flight's dropped stages,
 /// each a dict of the same keys.
 #[pyfunction]
@@ -372,12 +372,11 @@ fn flight_dict(py: Python<'_>, flight: sdps_core::flight::Flight) -> PyResult<Bo
     } = flight;
     let d = PyDict::new(py);
     d.set_item("columns", history::COLUMNS.to_vec())?;
-    // Each column moves into a numpy array that owns the Rust buffer (no copy, no per-row work).
-    let columns = PyDict::new(py);
-    for (name, values) in history::COLUMNS.iter().zip(history.into_columns()) {
-        columns.set_item(name, values.into_pyarray(py))?;
-    }
-    d.set_item("history", columns)?;
+    // The columns, laid end to end once, move into one numpy array (columns x
+    // rows, each column contiguous) that owns the buffer: no per-row work.
+    let (buffer, rows) = history.into_buffer();
+    let columns = numpy::ndarray::Array2::from_shape_vec((history::WIDTH, rows), buffer).expect("columns x rows");
+    d.set_item("history", columns.into_pyarray(py))?;
     d.set_item("summary", serde_json::to_string(&summary).expect("summary serialises"))?;
     d.set_item("events", serde_json::to_string(&events).expect("events serialise"))?;
     d.set_item("end_reason", end_reason.describe())?;

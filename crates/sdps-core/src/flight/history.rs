@@ -212,6 +212,12 @@ pub fn relative_acceleration(e: &Evaluation, omega_earth_rad_s: f64) -> Vector3<
 }
 
 /// The recorded history: [`WIDTH`] columns of equal length, in [`COLUMNS`] order.
+///
+/// Each column is its own `Vec<f64>`: a row appends one value to each (a
+/// `Vec`'s amortised growth, which for large buffers the allocator does by
+/// remapping pages rather than copying). [`History::into_buffer`] lays the
+/// finished columns end to end in one buffer, a single copy of each column,
+/// which becomes a numpy array and a DataFrame block without further copies.
 #[derive(Debug, Clone, PartialEq)]
 pub struct History {
     columns: Vec<Vec<f64>>,
@@ -219,9 +225,7 @@ pub struct History {
 
 impl Default for History {
     fn default() -> Self {
-        History {
-            columns: vec![Vec::new(); WIDTH],
-        }
+        History::with_capacity(0)
     }
 }
 
@@ -274,14 +278,21 @@ impl History {
         &mut self.columns[index]
     }
 
-    /// All columns, in [`COLUMNS`] order.
-    pub fn columns(&self) -> &[Vec<f64>] {
-        &self.columns
+    /// The columns, in [`COLUMNS`] order.
+    pub fn columns(&self) -> impl Iterator<Item = &[f64]> {
+        self.columns.iter().map(Vec::as_slice)
     }
 
-    /// The columns, moved out (for a handover without copies).
-    pub fn into_columns(self) -> Vec<Vec<f64>> {
-        self.columns
+    /// The columns end to end in one buffer, and the number of rows: column
+    /// `c` is `buffer[c * rows..(c + 1) * rows]` (a [`WIDTH`] x rows array,
+    /// each column contiguous).
+    pub fn into_buffer(self) -> (Vec<f64>, usize) {
+        let rows = self.len();
+        let mut buffer = Vec::with_capacity(WIDTH * rows);
+        for col in &self.columns {
+            buffer.extend_from_slice(col);
+        }
+        (buffer, rows)
     }
 
     /// Row `i`, gathered from the columns.
@@ -302,5 +313,36 @@ impl History {
     /// Time of the last row, s.
     pub fn last_time_s(&self) -> Option<f64> {
         self.columns[0].last().copied()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row whose every value names its row and column.
+    fn numbered(i: usize) -> [f64; WIDTH] {
+        std::array::from_fn(|c| (1000 * i + c) as f64)
+    }
+
+    #[test]
+    fn the_buffer_holds_each_column_whole_and_in_order() {
+        let mut h = History::default();
+        let n = 1000;
+        for i in 0..n {
+            h.push(numbered(i));
+        }
+        assert_eq!(h.len(), n);
+        assert_eq!(h.row(17), numbered(17));
+        h.replace_last(numbered(5));
+        assert_eq!(h.last(), Some(numbered(5)));
+        assert_eq!((h.len(), h.last_time_s()), (n, Some(5000.0)));
+        let columns: Vec<Vec<f64>> = h.columns().map(<[f64]>::to_vec).collect();
+        let (buffer, rows) = h.into_buffer();
+        assert_eq!((buffer.len(), rows), (WIDTH * n, n));
+        for (c, col) in columns.iter().enumerate() {
+            assert_eq!(&buffer[c * n..(c + 1) * n], col.as_slice(), "column {c}");
+            assert_eq!(col[3], (3000 + c) as f64);
+        }
     }
 }

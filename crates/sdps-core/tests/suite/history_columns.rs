@@ -71,7 +71,7 @@ fn the_columnar_history_equals_the_row_built_one() {
         let h = &flight.history;
         let n = h.len();
         assert!(n > 100, "{name}: {n} rows");
-        for (c, col) in h.columns().iter().enumerate() {
+        for (c, col) in h.columns().enumerate() {
             assert_eq!(
                 col.len(),
                 n,
