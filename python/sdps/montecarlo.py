@@ -384,15 +384,58 @@ class ChunkStore:
             os.fsync(f.fileno())
 
     def read_all(self, n_chunks: int) -> pd.DataFrame:
-        tables = []
-        for c in range(n_chunks):
-            p = self.name(c)
-            entry = self.manifest["chunks"].get(p.name)
-            data = p.read_bytes() if p.exists() else b""
-            if entry is None or len(data) != entry["bytes"] or _sha256(data) != entry["sha256"]:
-                raise OutputWriteError(f"{p} changed on disk during the run", output=self.outdir, path=str(p))
-            tables.append(pd.read_parquet(io.BytesIO(data)))
-        return pd.concat(tables, ignore_index=True)
+        return pd.concat([self._chunk_table(c) for c in range(n_chunks)], ignore_index=True)
+
+    def _chunk_table(self, c: int) -> pd.DataFrame:
+        """Chunk `c` read back, checked against its manifest entry."""
+        p = self.name(c)
+        entry = self.manifest["chunks"].get(p.name)
+        data = p.read_bytes() if p.exists() else b""
+        if entry is None or len(data) != entry["bytes"] or _sha256(data) != entry["sha256"]:
+            raise OutputWriteError(f"{p} changed on disk during the run", output=self.outdir, path=str(p))
+        return pd.read_parquet(io.BytesIO(data))
+
+    def stream_outputs(self, n_chunks: int, make_summary: Callable[[pd.DataFrame], dict]) -> tuple[pd.DataFrame, dict, list[Path]]:
+        """Writes flights.parquet and flights.csv one chunk at a time (the whole
+        table is never held), then summary.json; returns the statistics table (the
+        table without its text columns: what the summary reads), the summary and
+        the paths. Memory: one chunk, plus 8 bytes per flight per numeric column."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        paths = [self.outdir / "flights.parquet", self.outdir / "flights.csv", self.outdir / "summary.json"]
+        tmps = [p.with_name(p.name + ".tmp") for p in paths]
+        kept: list[pd.DataFrame] = []
+        writer = None
+        try:
+            with open(tmps[1], "w") as csv:
+                for c in range(n_chunks):
+                    chunk = self._chunk_table(c)
+                    arrow = pa.Table.from_pandas(chunk, preserve_index=False)
+                    if writer is None:
+                        writer = pq.ParquetWriter(tmps[0], arrow.schema)
+                    writer.write_table(arrow)
+                    csv.write(chunk.to_csv(index=False, header=(c == 0)))
+                    kept.append(chunk.drop(columns=["reason"]).astype({"status": "category"}))
+                csv.flush()
+                os.fsync(csv.fileno())
+            if writer is not None:
+                writer.close()
+                writer = None
+            table = pd.concat(kept, ignore_index=True)
+            table["status"] = table["status"].astype(str)
+            summary = make_summary(table)
+            self._write_file(tmps[2], (json.dumps(summary, indent=2, allow_nan=False, default=_json_default)
+                                       + "\n").encode())
+            for tmp, path in zip(tmps, paths):
+                os.replace(tmp, path)
+        except OSError as exc:
+            if writer is not None:
+                writer.close()
+            for tmp in tmps:
+                _unlink_quietly(tmp)
+            raise self._write_error(exc, self.outdir) from exc
+        return table, summary, paths
 
     def write_outputs(self, table: pd.DataFrame, summary: dict) -> list[Path]:
         paths = [self.outdir / "flights.parquet", self.outdir / "flights.csv", self.outdir / "summary.json"]
@@ -466,9 +509,12 @@ def _run_dask(spec, todo, scheduler, workers, on_done):
 def _execute(spec: dict, samples: int, chunk_size: int, output, resume: bool, overwrite: bool,
              threads: int, scheduler: str | None, workers: int | None,
              progress: bool | Callable[[int, int], None] | None,
-             make_summary: Callable[[pd.DataFrame], dict]) -> tuple[pd.DataFrame, dict, Path | None, list[Path]]:
+             make_summary: Callable[[pd.DataFrame], dict],
+             keep_table: bool = True) -> tuple[pd.DataFrame, dict, Path | None, list[Path]]:
     """Runs the chunks not yet done, then summarises the table and, with an
-    output folder, writes the results; the folder stays locked throughout."""
+    output folder, writes the results; the folder stays locked throughout.
+    Without ``keep_table`` (an output folder only) the files are written chunk
+    by chunk and the returned table lacks its text column ``reason``."""
     chunks = _chunks(samples, chunk_size)
     store = ChunkStore(Path(output), spec, samples, chunk_size, resume, overwrite) if output else None
     try:
@@ -499,6 +545,9 @@ def _execute(spec: dict, samples: int, chunk_size: int, output, resume: bool, ov
         finally:
             if bar is not None:
                 bar.close()
+        if store and not keep_table:
+            table, summary, files = store.stream_outputs(len(chunks), make_summary)
+            return table, summary, store.outdir, files
         if store:
             table = store.read_all(len(chunks))
         else:
@@ -547,7 +596,8 @@ def monte_carlo(case: CaseLike, samples: int | None = None, seed: int | None = N
                 scheduler: str | None = None, threads: int = 0, output: str | os.PathLike | None = None,
                 resume: bool = False, overwrite: bool = False, chunk_size: int | None = None,
                 workers: int | None = None,
-                progress: bool | Callable[[int, int], None] | None = None) -> MonteCarloResult:
+                progress: bool | Callable[[int, int], None] | None = None,
+                keep_table: bool = True) -> MonteCarloResult:
     """Runs the Monte Carlo dispersion of a case's ``[montecarlo]`` section.
 
     - ``samples``, ``seed``: override the case's values.
@@ -556,6 +606,11 @@ def monte_carlo(case: CaseLike, samples: int | None = None, seed: int | None = N
     - ``threads``: local threads (0: one per core).
     - ``output``: a folder for the chunks, ``flights.parquet``/``.csv`` and
       ``summary.json``; with ``resume=True`` an interrupted run there is completed.
+    - ``keep_table=False`` (with ``output``): bounded memory for a large run. The
+      flights are flown a chunk at a time and each chunk goes to disk, the files
+      are written chunk by chunk, and the returned table holds what the
+      statistics read (every column but the text ``reason``; the full table is
+      ``OUTPUT/flights.parquet``).
 
     Every key path, distribution and failure is checked before any flight runs
     (:class:`sdps.InputError`). Returns the table and the summary statistics.
@@ -574,8 +629,11 @@ def monte_carlo(case: CaseLike, samples: int | None = None, seed: int | None = N
                         "launch_site": _launch_site(loaded)})
         return summary
 
+    if not keep_table and output is None:
+        raise InputError("keep_table=False needs an output folder (the table is written there)", key="keep_table")
     table, summary, outdir, files = _execute(spec, plan.samples, _chunk_size(loaded, chunk_size), output, resume,
-                                             overwrite, threads, scheduler, workers, progress, make_summary)
+                                             overwrite, threads, scheduler, workers, progress, make_summary,
+                                             keep_table)
     return MonteCarloResult(table, summary, outdir, files)
 
 
