@@ -141,11 +141,12 @@ pub fn row(e: &Evaluation, phase: Phase, pad: &PadFrame, omega_earth_rad_s: f64)
     let a_rel = relative_acceleration(e, omega_earth_rad_s);
     let cg = e.mass.cg_station_m();
     let cp = e.aero.cp_station_m.unwrap_or(f64::NAN);
+    let geo = e.local.geo();
     [
         e.t_s,
         phase as u8 as f64,
-        e.local.geo().latitude_deg,
-        e.local.geo().longitude_deg,
+        geo.latitude_deg,
+        geo.longitude_deg,
         e.local.altitude_m,
         e.local.altitude_m - pad.geo.altitude_m,
         ned.x,

@@ -400,13 +400,18 @@ impl Plan {
         result
     }
 
-    /// The flight setup of a draw: the case with the values set, built, with its failures.
-    fn setup_for(&self, draw: &Draw) -> SdpsResult<SampleSetup> {
+    /// The case of a draw: the base case with the draw's values set, checked.
+    pub fn case_for(&self, draw: &Draw) -> SdpsResult<Case> {
         let mut tree = self.base.clone();
         for (key, v) in self.keys.iter().zip(&draw.inputs) {
             key.set(&mut tree, v.clone());
         }
-        let case = case_from_value(tree, &self.base_dir)?;
+        case_from_value(tree, &self.base_dir)
+    }
+
+    /// The flight setup of a draw: the case with the values set, built, with its failures.
+    fn setup_for(&self, draw: &Draw) -> SdpsResult<SampleSetup> {
+        let case = self.case_for(draw)?;
         let mut sample = SampleSetup::from_case(&case)?;
         if let Source::Random { failures, .. } = &self.source {
             let mut no_ignition = false;
