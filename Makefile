@@ -26,8 +26,11 @@ test-python: $(STAMP)
 validate: $(STAMP)
 	$(VENV)/bin/sdps validate -o out/validate
 
-bench:
+# Criterion (the Rust core), then scripts/bench.py through the Python API beside
+# RocketPy 1.13 (installed by the script in out/bench/rocketpy-venv): a table and out/bench/bench.json.
+bench: $(STAMP)
 	cargo bench -p sdps-core
+	$(PY) scripts/bench.py --dask
 
 lint:
 	cargo fmt --all -- --check

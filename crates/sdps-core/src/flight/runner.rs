@@ -56,6 +56,18 @@ const MAX_HISTORY_ROWS: usize = 2_000_000;
 /// speed): beyond it the integration has diverged.
 const MAX_SPEED_M_S: f64 = 45_000.0;
 
+/// Rows a history makes room for at the start: the output grid up to the
+/// maximum time, at most 4,096 rows (1.7 MB; a longer history grows as it goes).
+fn expected_rows(setup: &FlightSetup) -> usize {
+    if setup.output_step_s > 0.0 {
+        ((setup.max_time_s / setup.output_step_s).ceil() as usize)
+            .saturating_add(2)
+            .min(4096)
+    } else {
+        4096
+    }
+}
+
 mod events;
 mod stages;
 pub(crate) use stages::{run_from_state, run_phases, Separated};
@@ -192,7 +204,7 @@ impl<'a> Runner<'a> {
             setup,
             motor: setup.motor.clone(),
             record,
-            history: History::default(),
+            history: History::with_capacity(if record { expected_rows(setup) } else { 0 }),
             events: Vec::new(),
             summary: Summary {
                 name: setup.name.clone(),
