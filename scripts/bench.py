@@ -58,14 +58,17 @@ relative_sd = 0.10
 
 
 def timed(fn, repeat: int) -> dict:
-    """Best wall and CPU time (of this thread) of `repeat` calls, s."""
-    walls, cpus = [], []
+    """Best wall time, CPU time of this thread and CPU time of the process (every
+    thread: a Monte Carlo pool's) of `repeat` calls, s."""
+    walls, cpus, procs = [], [], []
     for _ in range(repeat):
-        c0, t0 = time.thread_time(), time.perf_counter()
+        p0, c0, t0 = time.process_time(), time.thread_time(), time.perf_counter()
         fn()
         walls.append(time.perf_counter() - t0)
         cpus.append(time.thread_time() - c0)
-    return {"best_s": min(walls), "median_s": float(np.median(walls)), "cpu_best_s": min(cpus)}
+        procs.append(time.process_time() - p0)
+    return {"best_s": min(walls), "median_s": float(np.median(walls)), "cpu_best_s": min(cpus),
+            "process_cpu_best_s": min(procs)}
 
 
 def example(name: str) -> Path:
@@ -283,7 +286,8 @@ def main() -> None:
     for k, v in mc.items():
         if isinstance(v, dict):
             n = int(k.split("_")[1])
-            print(f"  {k:<32}{v['best_s']:>8.2f} s {n / v['best_s']:>9.0f} flights/s")
+            print(f"  {k:<32}{v['best_s']:>8.2f} s {n / v['best_s']:>9.0f} flights/s"
+                  f"{v['process_cpu_best_s']:>9.2f} CPU s {n / v['process_cpu_best_s']:>7.0f} flights/CPU-s")
     print(f"  thread scaling 1 -> 2: {mc['scaling_1_to_2']:.2f}x; hybrid: {mc['hybrid_flights_per_s']:.0f} flights/s")
 
     if args.dask:
