@@ -309,7 +309,8 @@ def main() -> None:
         if args.quick:
             ladder = [(1e-6, 1.0, 2), (1e-9, 1e-3, 1)]
         rp = run_rocketpy(ladder)
-        sdps_default = sdps_ladder([1e-8], repeat)[0]   # the case's own tolerance
+        # The case's own tolerance, rtol 1e-8, is on the ladder.
+        sdps_default = next(r for r in sd if r["rtol"] == 1e-8)
         rp_default = rp[0]
         best_sd, best_rp = cheapest_within(sd, args.accuracy), cheapest_within(rp, args.accuracy)
         matched = best_sd is not None and best_rp is not None
