@@ -1,5 +1,7 @@
-//! The recorded time history: one row of derived quantities per output time,
-//! stored column-major-friendly as fixed-width rows with named columns.
+//! The recorded time history: the derived quantities of each output time,
+//! stored in columns (one `Vec<f64>` per named column), so that a column is
+//! contiguous and the whole history is handed over (to numpy, to a file
+//! writer) one column at a time without regrouping rows.
 
 use crate::dynamics::eom::Evaluation;
 use crate::env::earth::{self, EarthShape, Geodetic};
@@ -139,11 +141,12 @@ pub fn row(e: &Evaluation, phase: Phase, pad: &PadFrame, omega_earth_rad_s: f64)
     let a_rel = relative_acceleration(e, omega_earth_rad_s);
     let cg = e.mass.cg_station_m();
     let cp = e.aero.cp_station_m.unwrap_or(f64::NAN);
+    let geo = e.local.geo();
     [
         e.t_s,
         phase as u8 as f64,
-        e.local.geo().latitude_deg,
-        e.local.geo().longitude_deg,
+        geo.latitude_deg,
+        geo.longitude_deg,
         e.local.altitude_m,
         e.local.altitude_m - pad.geo.altitude_m,
         ned.x,
@@ -209,29 +212,138 @@ pub fn relative_acceleration(e: &Evaluation, omega_earth_rad_s: f64) -> Vector3<
     e.acceleration_inertial_m_s2 - 2.0 * w.cross(&v_rel_i) - w.cross(&w.cross(&r_i))
 }
 
-/// The recorded rows.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// The recorded history: [`WIDTH`] columns of equal length, in [`COLUMNS`] order.
+///
+/// Each column is its own `Vec<f64>`: a row appends one value to each (a
+/// `Vec`'s amortised growth, which for large buffers the allocator does by
+/// remapping pages rather than copying). [`History::into_buffer`] lays the
+/// finished columns end to end in one buffer, a single copy of each column,
+/// which becomes a numpy array and a DataFrame block without further copies.
+#[derive(Debug, Clone, PartialEq)]
 pub struct History {
-    pub rows: Vec<[f64; WIDTH]>,
+    columns: Vec<Vec<f64>>,
+}
+
+impl Default for History {
+    fn default() -> Self {
+        History::with_capacity(0)
+    }
 }
 
 impl History {
+    /// An empty history with room for `rows` rows in every column.
+    pub fn with_capacity(rows: usize) -> Self {
+        History {
+            columns: (0..WIDTH).map(|_| Vec::with_capacity(rows)).collect(),
+        }
+    }
+
+    /// Appends a row (one value per column).
     pub fn push(&mut self, r: [f64; WIDTH]) {
-        self.rows.push(r);
+        for (col, v) in self.columns.iter_mut().zip(r) {
+            col.push(v);
+        }
     }
+
+    /// Replaces the last row (an event row at an output time); pushes when empty.
+    pub fn replace_last(&mut self, r: [f64; WIDTH]) {
+        if self.is_empty() {
+            return self.push(r);
+        }
+        for (col, v) in self.columns.iter_mut().zip(r) {
+            *col.last_mut().expect("a row") = v;
+        }
+    }
+
+    /// Number of rows.
     pub fn len(&self) -> usize {
-        self.rows.len()
+        self.columns[0].len()
     }
+
     pub fn is_empty(&self) -> bool {
-        self.rows.is_empty()
+        self.len() == 0
     }
-    /// One column as a vector.
-    pub fn column(&self, name: &str) -> Vec<f64> {
-        let c = column(name);
-        self.rows.iter().map(|r| r[c]).collect()
+
+    /// One column by name.
+    pub fn column(&self, name: &str) -> &[f64] {
+        &self.columns[column(name)]
     }
+
+    /// One column by index (see [`column`]).
+    pub fn column_at(&self, index: usize) -> &[f64] {
+        &self.columns[index]
+    }
+
+    /// One column by index, to change in place (a dropped stage's stations).
+    pub fn column_at_mut(&mut self, index: usize) -> &mut [f64] {
+        &mut self.columns[index]
+    }
+
+    /// The columns, in [`COLUMNS`] order.
+    pub fn columns(&self) -> impl Iterator<Item = &[f64]> {
+        self.columns.iter().map(Vec::as_slice)
+    }
+
+    /// The columns end to end in one buffer, and the number of rows: column
+    /// `c` is `buffer[c * rows..(c + 1) * rows]` (a [`WIDTH`] x rows array,
+    /// each column contiguous).
+    pub fn into_buffer(self) -> (Vec<f64>, usize) {
+        let rows = self.len();
+        let mut buffer = Vec::with_capacity(WIDTH * rows);
+        for col in &self.columns {
+            buffer.extend_from_slice(col);
+        }
+        (buffer, rows)
+    }
+
+    /// Row `i`, gathered from the columns.
+    pub fn row(&self, i: usize) -> [f64; WIDTH] {
+        std::array::from_fn(|c| self.columns[c][i])
+    }
+
+    /// Every row, gathered from the columns (a copy: for tests and row-wise reading).
+    pub fn rows(&self) -> Vec<[f64; WIDTH]> {
+        (0..self.len()).map(|i| self.row(i)).collect()
+    }
+
     /// The last row.
-    pub fn last(&self) -> Option<&[f64; WIDTH]> {
-        self.rows.last()
+    pub fn last(&self) -> Option<[f64; WIDTH]> {
+        (!self.is_empty()).then(|| self.row(self.len() - 1))
+    }
+
+    /// Time of the last row, s.
+    pub fn last_time_s(&self) -> Option<f64> {
+        self.columns[0].last().copied()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row whose every value names its row and column.
+    fn numbered(i: usize) -> [f64; WIDTH] {
+        std::array::from_fn(|c| (1000 * i + c) as f64)
+    }
+
+    #[test]
+    fn the_buffer_holds_each_column_whole_and_in_order() {
+        let mut h = History::default();
+        let n = 1000;
+        for i in 0..n {
+            h.push(numbered(i));
+        }
+        assert_eq!(h.len(), n);
+        assert_eq!(h.row(17), numbered(17));
+        h.replace_last(numbered(5));
+        assert_eq!(h.last(), Some(numbered(5)));
+        assert_eq!((h.len(), h.last_time_s()), (n, Some(5000.0)));
+        let columns: Vec<Vec<f64>> = h.columns().map(<[f64]>::to_vec).collect();
+        let (buffer, rows) = h.into_buffer();
+        assert_eq!((buffer.len(), rows), (WIDTH * n, n));
+        for (c, col) in columns.iter().enumerate() {
+            assert_eq!(&buffer[c * n..(c + 1) * n], col.as_slice(), "column {c}");
+            assert_eq!(col[3], (3000 + c) as f64);
+        }
     }
 }

@@ -62,6 +62,18 @@ const MAX_HISTORY_ROWS: usize = 2_000_000;
 /// speed): beyond it the integration has diverged.
 const MAX_SPEED_M_S: f64 = 45_000.0;
 
+/// Rows a history makes room for at the start: the output grid up to the
+/// maximum time, at most 4,096 rows (1.7 MB; a longer history grows as it goes).
+fn expected_rows(setup: &FlightSetup) -> usize {
+    if setup.output_step_s > 0.0 {
+        ((setup.max_time_s / setup.output_step_s).ceil() as usize)
+            .saturating_add(2)
+            .min(4096)
+    } else {
+        4096
+    }
+}
+
 mod events;
 mod stages;
 pub(crate) use stages::{run_from_state, run_phases, Separated};
@@ -198,7 +210,7 @@ impl<'a> Runner<'a> {
             setup,
             motor: setup.motor.clone(),
             record,
-            history: History::default(),
+            history: History::with_capacity(if record { expected_rows(setup) } else { 0 }),
             events: Vec::new(),
             summary: Summary {
                 name: setup.name.clone(),
@@ -381,8 +393,8 @@ impl<'a> Runner<'a> {
             // An event row replaces an output row at the same instant, so the
             // history's times stay strictly increasing.
             let r = self.row(t, y);
-            match self.history.rows.last_mut() {
-                Some(last) if (last[0] - t).abs() < 1e-9 => *last = r,
+            match self.history.last_time_s() {
+                Some(last_t) if (last_t - t).abs() < 1e-9 => self.history.replace_last(r),
                 _ => self.history.push(r),
             }
         }
@@ -921,7 +933,7 @@ impl<'a> Runner<'a> {
             s.impact_speed_m_s = Some(e.local.v_rel_ned_m_s.norm());
         }
         if self.record {
-            let last_t = self.history.last().map(|r| r[0]).unwrap_or(-1.0);
+            let last_t = self.history.last_time_s().unwrap_or(-1.0);
             if (last_t - t).abs() > 1e-9 {
                 let r = history::row(&e, self.phase(t), &self.setup.pad, self.setup.env.earth.omega_rad_s());
                 self.history.push(r);

@@ -130,15 +130,15 @@ fn case(impulse_n_s: f64, extra: &str) -> Case {
 }
 
 fn value(f: &Flight, row: usize, name: &str) -> f64 {
-    f.history.rows[row][column(name)]
+    f.history.column_at(column(name))[row]
 }
 
 /// The first row of `f` at time t (an event row).
 fn row_at(f: &Flight, t: f64) -> usize {
     f.history
-        .rows
+        .column("time_s")
         .iter()
-        .position(|r| (r[0] - t).abs() < 1e-9)
+        .position(|r| (r - t).abs() < 1e-9)
         .expect("a row at the time")
 }
 
@@ -221,7 +221,7 @@ fn core_and_boosters_burn_together_and_the_core_burns_on_after_the_separation() 
     let gap = |r0: (f64, f64), r1: (f64, f64)| ((r0.0 - r1.0).powi(2) + (r0.1 - r1.1).powi(2)).sqrt();
     let (b1, b2) = (&flight.bodies[0], &flight.bodies[1]);
     assert!((gap(across(b1, 0), across(b2, 0)) - 2.0 * POD_RADIUS_M).abs() < 1e-9);
-    let (l1, l2) = (b1.history.rows.len() - 1, b2.history.rows.len() - 1);
+    let (l1, l2) = (b1.history.len() - 1, b2.history.len() - 1);
     assert!((gap(across(b1, l1), across(b2, l2)) - 2.0 * POD_RADIUS_M).abs() < 1e-6);
     // The core burns out at its own time, in the upper stage, at the speed the
     // rocket equation gives from the split (1e-8 relative).
