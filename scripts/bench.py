@@ -235,7 +235,7 @@ def run_rocketpy(ladder: list[tuple[float, float, int]]) -> list[dict]:
 
 
 def sdps_ladder(rtols: list[float], repeat: int) -> list[dict]:
-    """The ballistic flight with its history at each rtol (atol scaled with it from the case's 1e-6 at 1e-8)."""
+    """The ballistic flight with its history at each rtol (atol = 100 rtol, as the default's 1e-4 at 1e-6)."""
     out = []
     for rtol in rtols:
         case = case_with("validation-vehicle", rtol=rtol, atol=1e-6 * rtol / 1e-8)
@@ -309,8 +309,8 @@ def main() -> None:
         if args.quick:
             ladder = [(1e-6, 1.0, 2), (1e-9, 1e-3, 1)]
         rp = run_rocketpy(ladder)
-        # The case's own tolerance, rtol 1e-8, is on the ladder.
-        sdps_default = next(r for r in sd if r["rtol"] == 1e-8)
+        # sdps's default tolerance (ROS34PW2 at rtol 1e-6, docs/validation/timestep-study.md) is on the ladder.
+        sdps_default = next(r for r in sd if r["rtol"] == 1e-6)
         rp_default = rp[0]
         best_sd, best_rp = cheapest_within(sd, args.accuracy), cheapest_within(rp, args.accuracy)
         matched = best_sd is not None and best_rp is not None
@@ -328,7 +328,7 @@ def main() -> None:
                 print(f"{name:<10}{r['rtol']:>8.0e}{r['best_s']:>10.4f}{r['cpu_best_s']:>10.4f}"
                       f"{r['apogee_agl_m']:>12.1f}{r.get('apogee_error', float('nan')):>16.2e}")
         rr = result["rocketpy"]
-        print(f"ratio at RocketPy's default tolerance (rtol 1e-6) against sdps's default (rtol 1e-8): "
+        print(f"ratio at RocketPy's default tolerance (rtol 1e-6) against sdps's default (rtol 1e-6): "
               f"{rr['ratio_at_rocketpy_default']:.0f}x wall, {rr['ratio_at_rocketpy_default_cpu']:.0f}x CPU")
         if matched:
             print(f"ratio at matched accuracy (apogee within {args.accuracy:.0e} of each code's converged run): "
