@@ -150,10 +150,27 @@ pub fn hybrid_config(m: &MotorConfig, fallback_diameter_m: f64) -> SdpsResult<Hy
     })
 }
 
+/// The last hybrid motor built, kept as built (never flown: its chamber-pressure
+/// warm start is still unset). Filling the tank and finding its runout is about a
+/// fifth of a hybrid Monte Carlo sample's cost, and the samples that vary no motor
+/// key build the same motor: an equal configuration gets a copy of this one.
+static LAST_BUILT: std::sync::Mutex<Option<HybridMotor>> = std::sync::Mutex::new(None);
+
 /// Builds the motor model of a checked case (fills the tank, finds its runout).
+/// The model is a function of its configuration alone, so a configuration equal
+/// to the last one built gets a copy of that motor, bit for bit the same.
 pub fn hybrid_motor(case: &Case) -> SdpsResult<HybridMotor> {
     let config = hybrid_config(&case.motor, crate::case::derived::reference_diameter_m(case))?;
-    HybridMotor::new(config).map_err(in_case)
+    if let Ok(last) = LAST_BUILT.lock() {
+        if let Some(motor) = last.as_ref().filter(|m| m.config == config) {
+            return Ok(motor.clone());
+        }
+    }
+    let motor = HybridMotor::new(config).map_err(in_case)?;
+    if let Ok(mut last) = LAST_BUILT.lock() {
+        *last = Some(motor.clone());
+    }
+    Ok(motor)
 }
 
 /// Checks the hybrid sections of `[motor]`; every error names the key path.

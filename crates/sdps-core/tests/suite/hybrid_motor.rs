@@ -378,3 +378,24 @@ fn delayed_ignition_shifts_the_burn_and_flights_repeat_exactly() {
     assert!((t1 - t0 - 2.0).abs() < 1e-4, "{t0} {t1}");
     assert!(rel(late.summary.apogee_agl_m.unwrap(), first.summary.apogee_agl_m.unwrap()) < 1e-3);
 }
+
+#[test]
+fn a_motor_built_again_from_the_same_configuration_flies_the_same() {
+    // build::motor::hybrid_motor keeps the last motor built and hands out copies of
+    // it for an equal configuration (a Monte Carlo's samples that vary no motor
+    // key): the copy flies bit for bit as a motor built afresh, and a changed
+    // configuration (1 kg less N2O) is built anew (less impulse: a lower apogee).
+    use sdps_core::build;
+    let case = phoenix();
+    let first = build::simulate(&case).unwrap();
+    let second = build::simulate(&case).unwrap();
+    let summary = |f: &sdps_core::flight::Flight| serde_json::to_string(&f.summary).unwrap();
+    assert_eq!(summary(&first), summary(&second));
+    assert_eq!(first.final_state, second.final_state);
+    let less = variant("n2o_mass_kg = 30.0", "n2o_mass_kg = 29.0").unwrap();
+    let other = build::simulate(&less).unwrap();
+    assert!(other.summary.apogee_agl_m.unwrap() < first.summary.apogee_agl_m.unwrap());
+    // And back: the first configuration again gives the first flight.
+    let again = build::simulate(&case).unwrap();
+    assert_eq!(summary(&first), summary(&again));
+}
