@@ -95,6 +95,37 @@ pub struct Integrator {
 }
 
 impl Integrator {
+    /// Takes the step just computed into `y_new`: the state, the time and the
+    /// bookkeeping of the last accepted step (for the dense output and restarts).
+    #[allow(clippy::too_many_arguments)]
+    fn accept_step(
+        &mut self,
+        y: &mut [f64],
+        t: &mut f64,
+        t0: f64,
+        t_new: f64,
+        h: f64,
+        rejected: u32,
+        evals: u32,
+    ) -> StepInfo {
+        y.copy_from_slice(&self.y_new);
+        self.y_last.copy_from_slice(&self.y_new);
+        *t = t_new;
+        self.f_last_valid = true;
+        self.has_step = true;
+        self.t_prev = t0;
+        self.t_last = t_new;
+        self.h_last = h;
+        self.n_accept += 1;
+        StepInfo {
+            t_prev: t0,
+            t_new,
+            h,
+            rejected_count: rejected,
+            evaluations: evals,
+        }
+    }
+
     /// An integrator for a system of `dimension` states with one of the
     /// built-in methods. Validates `settings` (errors name `simulation.<field>`).
     pub fn new(kind: IntegratorKind, dimension: usize, settings: IntegratorSettings) -> SdpsResult<Self> {
@@ -320,22 +351,7 @@ impl Integrator {
             }
             self.store_dense(y, h);
 
-            y.copy_from_slice(&self.y_new);
-            self.y_last.copy_from_slice(&self.y_new);
-            *t = t_new;
-            self.f_last_valid = true;
-            self.has_step = true;
-            self.t_prev = t0;
-            self.t_last = t_new;
-            self.h_last = h;
-            self.n_accept += 1;
-            return Ok(StepInfo {
-                t_prev: t0,
-                t_new,
-                h,
-                rejected_count: rejected,
-                evaluations: evals,
-            });
+            return Ok(self.accept_step(y, t, t0, t_new, h, rejected, evals));
         }
     }
 

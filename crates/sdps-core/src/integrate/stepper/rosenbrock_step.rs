@@ -347,22 +347,7 @@ impl Integrator {
                 }
             }
 
-            y.copy_from_slice(&self.y_new);
-            self.y_last.copy_from_slice(&self.y_new);
-            *t = t_new;
-            self.f_last_valid = true;
-            self.has_step = true;
-            self.t_prev = t0;
-            self.t_last = t_new;
-            self.h_last = h;
-            self.n_accept += 1;
-            return Ok(StepInfo {
-                t_prev: t0,
-                t_new,
-                h,
-                rejected_count: rejected,
-                evaluations: evals,
-            });
+            return Ok(self.accept_step(y, t, t0, t_new, h, rejected, evals));
         }
     }
 }
