@@ -337,6 +337,11 @@ impl MassModel for VehicleMass {
             _ => {
                 let p = match propulsion.propellant {
                     Some(p) => p,
+                    // Burnt out: every part is empty (see the module docs), so the
+                    // composition is the empty vehicle's; most of a flight is here.
+                    None if propulsion.propellant_mass_kg <= 0.0 && propulsion.mass_flow_kg_s == 0.0 => {
+                        return self.dry_sample();
+                    }
                     None => self.drained(propulsion.propellant_mass_kg, propulsion.mass_flow_kg_s),
                 };
                 let s = self.state(&p);

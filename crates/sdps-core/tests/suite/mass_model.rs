@@ -103,3 +103,29 @@ fn phoenix_vehicle_report_counts_the_propellant_at_ignition() {
     let moment: f64 = report.components.iter().map(|c| c.mass_kg * c.cg_station_m).sum();
     assert!((moment / lines - report.ignition.cg_station_m).abs() < 1e-9);
 }
+
+/// A burnt-out thrust-curve motor leaves the grain at its outer radius and the
+/// tank empty: the vehicle is its empty self. The mass model returns the empty
+/// vehicle directly then (most of a flight is after burnout); it must equal
+/// the part-by-part composition of the empty parts, which carries the zero
+/// masses through the parallel-axis sums. Tolerance: 1e-12 of each quantity's
+/// scale, the round-off of adding zero-mass parts to a 3x3 tensor sum.
+#[test]
+fn the_burnt_out_vehicle_is_the_composition_of_its_empty_parts() {
+    let case = Case::from_path(&examples().join("validation-vehicle.toml")).unwrap();
+    let mass = build::mass(&case).unwrap();
+    assert!(mass.parts.len() >= 2, "the validation vehicle has a grain and a tank");
+    let burnt = mass.mass_at(0.0, &[], &sdps_core::dynamics::models::PropulsionSample::default());
+    let composed = mass.state(&mass.burnout_state());
+    let scale = composed.props.inertia_cg_kg_m2.abs().max();
+    assert!((burnt.mass_kg - composed.props.mass_kg).abs() <= 1e-12 * composed.props.mass_kg);
+    assert!((burnt.cg_body_m - composed.props.cg_m).norm() <= 1e-12 * composed.props.cg_m.norm());
+    assert!((burnt.inertia_kg_m2 - composed.props.inertia_cg_kg_m2).abs().max() <= 1e-12 * scale);
+    assert!(
+        burnt.inertia_rate_kg_m2_s.abs().max() == 0.0 && composed.inertia_rate_kg_m2_s.abs().max() <= 1e-12 * scale
+    );
+    // Any propellant left, or a flow, is composed part by part (not the empty vehicle).
+    let mut p = sdps_core::dynamics::models::PropulsionSample::default();
+    p.propellant_mass_kg = 1.0;
+    assert!(mass.mass_at(0.0, &[], &p).mass_kg > burnt.mass_kg + 0.999);
+}
