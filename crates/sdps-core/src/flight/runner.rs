@@ -350,8 +350,11 @@ impl<'a> Runner<'a> {
     }
 
     fn row(&self, t: f64, y: &[f64]) -> [f64; WIDTH] {
-        let e = self.evaluate(t, y, None);
-        history::row(&e, self.phase(t), &self.setup.pad, self.setup.env.earth.omega_rad_s())
+        self.row_of(t, &self.evaluate(t, y, None))
+    }
+
+    fn row_of(&self, t: f64, e: &Evaluation) -> [f64; WIDTH] {
+        history::row(e, self.phase(t), &self.setup.pad, self.setup.env.earth.omega_rad_s())
     }
 
     fn agl(&self, t: f64, y: &[f64]) -> f64 {
@@ -427,43 +430,62 @@ impl<'a> Runner<'a> {
         next
     }
 
-    fn record_outputs(&mut self, integ: &Integrator, t_prev: f64, t_new: f64, scratch: &mut [f64]) {
-        if !self.record {
-            return;
-        }
+    /// The history's rows on the `output_step_s` grid up to `t_end` and the
+    /// summary's extremes on the `EXTREMES_SAMPLE_S` grid strictly inside
+    /// (t_prev, t_end) (until apogee, off the canopy), from the dense output.
+    /// An instant on both grids is evaluated once: the row and the extremes
+    /// see the same evaluation, so recording adds only the rows off the
+    /// extremes' grid (with the default 0.1 s output step, the descent's).
+    fn sample_step(&mut self, integ: &Integrator, t_prev: f64, t_end: f64, scratch: &mut [f64]) {
         let dt = self.setup.output_step_s;
-        if dt <= 0.0 {
-            integ.dense(t_new, scratch);
-            let r = self.row(t_new, scratch);
+        if self.record && dt <= 0.0 {
+            integ.dense(t_end, scratch);
+            let r = self.row(t_end, scratch);
             self.history.push(r);
-            return;
         }
-        while self.next_output_s <= t_new + 1e-12 {
-            let to = self.next_output_s;
-            if to >= t_prev - 1e-12 {
-                integ.dense(to.clamp(t_prev, t_new), scratch);
-                let r = self.row(to, scratch);
-                self.history.push(r);
+        let rows = self.record && dt > 0.0;
+        let track = !self.apogee_done && self.mode != Mode::Descent;
+        // The extremes' grid as whole multiples of its step, like the output grid
+        // (so instants on both are the same number).
+        let mut k = (t_prev / EXTREMES_SAMPLE_S).floor() + 1.0;
+        loop {
+            let row_t = (rows && self.next_output_s <= t_end + 1e-12).then_some(self.next_output_s);
+            let mut ext_t = None;
+            while track && k * EXTREMES_SAMPLE_S < t_end - 1e-9 {
+                let ts = k * EXTREMES_SAMPLE_S;
+                if ts > t_prev + 1e-9 {
+                    ext_t = Some(ts);
+                    break;
+                }
+                k += 1.0;
             }
-            self.next_output_s += dt;
-            // Avoid accumulated round-off in the output grid.
-            self.next_output_s = (self.next_output_s / dt).round() * dt;
-        }
-    }
-
-    /// Extremes on the `EXTREMES_SAMPLE_S` grid strictly inside (t_prev, t_end),
-    /// from the dense output, until apogee (off the canopy).
-    fn track_inside_step(&mut self, integ: &Integrator, t_prev: f64, t_end: f64, scratch: &mut [f64]) {
-        if self.apogee_done || self.mode == Mode::Descent {
-            return;
-        }
-        let mut ts = ((t_prev / EXTREMES_SAMPLE_S).floor() + 1.0) * EXTREMES_SAMPLE_S;
-        while ts < t_end - 1e-9 {
-            if ts > t_prev + 1e-9 {
-                integ.dense(ts, scratch);
-                self.track_maxima(ts, scratch);
+            let (t, row, extremes) = match (row_t, ext_t) {
+                (None, None) => break,
+                (Some(r), Some(x)) if (r - x).abs() < 1e-9 => (r, true, true),
+                (Some(r), Some(x)) if r < x => (r, true, false),
+                (Some(r), None) => (r, true, false),
+                (_, Some(x)) => (x, false, true),
+            };
+            if row {
+                if t >= t_prev - 1e-12 {
+                    integ.dense(t.clamp(t_prev, t_end), scratch);
+                    let e = self.evaluate(t, scratch, None);
+                    self.history.push(self.row_of(t, &e));
+                    if extremes {
+                        self.track_evaluation(t, &e);
+                    }
+                }
+                self.next_output_s += dt;
+                // Avoid accumulated round-off in the output grid.
+                self.next_output_s = (self.next_output_s / dt).round() * dt;
+            } else {
+                integ.dense(t, scratch);
+                let e = self.evaluate(t, scratch, None);
+                self.track_evaluation(t, &e);
             }
-            ts += EXTREMES_SAMPLE_S;
+            if extremes {
+                k += 1.0;
+            }
         }
     }
 
@@ -494,6 +516,10 @@ impl<'a> Runner<'a> {
 
     fn track_maxima(&mut self, t: f64, y: &[f64]) {
         let e = self.evaluation_at(t, y);
+        self.track_evaluation(t, &e);
+    }
+
+    fn track_evaluation(&mut self, t: f64, e: &Evaluation) {
         let powered = self.mode == Mode::Free && self.phase(t) == Phase::Powered;
         let s = &mut self.summary;
         if e.mach > s.max_mach {
@@ -508,7 +534,7 @@ impl<'a> Runner<'a> {
         }
         self.last_tracked_s = t;
         // Acceleration relative to the Earth, as recorded in the history.
-        let acc = history::relative_acceleration(&e, self.setup.env.earth.omega_rad_s()).norm();
+        let acc = history::relative_acceleration(e, self.setup.env.earth.omega_rad_s()).norm();
         if acc > s.max_acceleration_m_s2 {
             s.max_acceleration_m_s2 = acc;
             self.tracked.max_acceleration_time_s = t;
@@ -539,7 +565,7 @@ impl<'a> Runner<'a> {
         let ned = self.setup.pad.ned_m(&e.local.r_ecef_m);
         s.max_horizontal_distance_m = s.max_horizontal_distance_m.max(ned.x.hypot(ned.y));
         if powered {
-            if let Some(margin) = self.static_margin_cal(&e) {
+            if let Some(margin) = self.static_margin_cal(e) {
                 let s = &mut self.summary;
                 s.static_margin_min_powered_cal =
                     Some(s.static_margin_min_powered_cal.map_or(margin, |m| m.min(margin)));
@@ -812,8 +838,7 @@ impl<'a> Runner<'a> {
             }
 
             let t_end = hit.map(|h| h.0).unwrap_or(t);
-            self.record_outputs(&integ, t_prev, t_end, &mut scratch);
-            self.track_inside_step(&integ, t_prev, t_end, &mut scratch);
+            self.sample_step(&integ, t_prev, t_end, &mut scratch);
             if let Some((th, event)) = hit {
                 integ.dense(th, &mut scratch);
                 t = th;

@@ -12,8 +12,13 @@
 //! low end to -p_tank A_t/c* at p_tank, where the injector flow stops), by the
 //! secant method kept inside the bracket (bisection when it leaves it), started
 //! from the previous evaluation's root (a warm start: integrator stages are close
-//! together, so three residuals usually reach 1e-10 relative). The warm start
-//! changes only the cost, not the result beyond that tolerance.
+//! together). The root is converged to round-off (1e-14 relative, a few ulps),
+//! so the warm start changes only the cost: the same state gives the same root
+//! whatever was evaluated before it. (At a looser 1e-10 the roots' last digits
+//! followed the order of evaluations, and the Rosenbrock-W integrator's
+//! finite-difference Jacobian, perturbing by ~1.5e-8 relative, amplified that
+//! noise into its motor columns: a flight with its history differed from the
+//! same flight without by 7.5e-6 of its apogee.)
 //!
 //! The motor burns while the port has not burnt through, the tank pressure
 //! exceeds p_min and the balance has a root above p_min, where
@@ -59,7 +64,7 @@ const P_FLOOR_PA: f64 = 1.0e3;
 pub const CHOKING_PRESSURE_RATIO: f64 = 0.564_473_5;
 
 /// Relative tolerance of the chamber-pressure root.
-const PC_RTOL: f64 = 1e-10;
+const PC_RTOL: f64 = 1e-14;
 
 /// Everything that defines a hybrid motor.
 #[derive(Debug, Clone, PartialEq)]

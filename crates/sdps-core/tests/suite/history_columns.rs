@@ -3,7 +3,10 @@
 //! The reference is the golden snapshot of each example (`tests/golden/*.json`,
 //! `history_every_1s`): it was blessed by the row-by-row recorder (one
 //! `[f64; 52]` per output time, before the history was stored in columns), and
-//! serde_json writes and reads an f64 exactly (shortest round-trip digits). The
+//! serde_json writes and reads an f64 exactly (shortest round-trip digits);
+//! phoenix-hybrid's was re-blessed by the columnar recorder when its motor's
+//! chamber-pressure root was converged to round-off, so for the hybrid this
+//! holds the recorder to its own snapshot (any change of a row's value). The
 //! columnar recorder evaluates the same model at the same dense-output states,
 //! so the values must agree to round-off: a relative 1e-12 of each value, with an
 //! absolute floor of 1e-12 of the column's largest magnitude for values crossing
@@ -169,48 +172,14 @@ fn recording_the_history_does_not_change_the_flight() {
             summary["steps"] = Value::Null;
             serde_json::json!([summary, f.events, f.final_state])
         };
-        if name == "phoenix-hybrid" {
-            // The hybrid motor warm-starts its chamber-pressure root from the
-            // previous evaluation's (propulsion/hybrid.rs, converged to 1e-10
-            // relative): the history's evaluations change that start, so the
-            // roots differ in their last converged digits, the burnout moves by
-            // ~1e-8 s and a step may be added. The default Rosenbrock-W
-            // integrator's finite-difference Jacobian (perturbations of ~1.5e-8
-            // relative) sees that 1e-10 noise amplified to ~1e-2 in the motor's
-            // columns; a W-method keeps its order with any Jacobian, so the
-            // outcomes still agree within the integration's own error at
-            // rtol 1e-6 (the convergence study: 1.7e-5 on this flight's apogee):
-            // 2e-5 relative (measured 7.5e-6, the apogee; the final body rates,
-            // 1e-4 deg/s, differ in their second digit and are not compared).
-            let (a, b) = (
-                serde_json::to_value(&with.summary).unwrap(),
-                serde_json::to_value(&without.summary).unwrap(),
-            );
-            for key in [
-                "apogee_agl_m",
-                "apogee_time_s",
-                "burnout_time_s",
-                "burnout_speed_m_s",
-                "max_mach",
-                "max_acceleration_m_s2",
-                "impact_distance_m",
-                "impact_speed_m_s",
-                "flight_time_s",
-                "total_impulse_ns",
-            ] {
-                let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
-                assert!(
-                    (x - y).abs() <= 2e-5 * y.abs(),
-                    "{name} {key}: {x} with the history, {y} without"
-                );
-            }
-            assert!(with.summary.steps.abs_diff(without.summary.steps) <= 5, "{name}");
-        } else {
-            // Bit for bit: the recorder's evaluations change no state of the models.
-            let (diff, at) = largest_difference(&json(&with), &json(&without), name);
-            assert_eq!(diff, 0.0, "{name}: {at}");
-            assert_eq!(with.summary.steps, without.summary.steps, "{name}");
-        }
+        // Bit for bit: the recorder's evaluations change no state of the models.
+        // The hybrid motor warm-starts its chamber-pressure root from the
+        // previous evaluation's (propulsion/hybrid.rs); the root is converged
+        // to round-off, so the history's extra evaluations, which change that
+        // start, do not change the flight either.
+        let (diff, at) = largest_difference(&json(&with), &json(&without), name);
+        assert_eq!(diff, 0.0, "{name}: {at}");
+        assert_eq!(with.summary.steps, without.summary.steps, "{name}");
         println!(
             "{name}: steps {} with the history, {} without",
             with.summary.steps, without.summary.steps
