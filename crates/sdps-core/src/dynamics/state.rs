@@ -18,6 +18,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 /// Number of rigid-body states before the extra (model) states.
 pub const RIGID_BODY_STATES: usize = 13;
 
+/// Index of the first velocity component in the state vector (the position is 0..3).
+pub const IDX_VELOCITY: usize = 3;
 /// Index of the first quaternion component in the state vector.
 pub const IDX_QUATERNION: usize = 6;
 /// Index of the first angular-rate component in the state vector.

@@ -616,10 +616,19 @@ impl<'a> Runner<'a> {
             // A Rosenbrock-W method is explicit on the rail (W = 0): the rail's
             // rest condition switches the acceleration, and a difference quotient
             // across it would put a spurious, huge entry into the Jacobian.
-            let implicit = if matches!(self.mode, Mode::Rail | Mode::TipOff) {
-                0..0
-            } else {
-                0..y.len()
+            //
+            // In free flight the position columns are left out of W: the
+            // acceleration depends on the position only through gravity's
+            // gradient (2g/R ~ 3e-6 1/s^2) and the air's density and sound speed
+            // with height (a/H ~ 5e-3 1/s^2 at the highest dynamic pressure):
+            // modes of 0.07 rad/s or slower, far from stiff at any step the
+            // tolerance allows, while the weathercock pair (to 26 rad/s) lives
+            // in the velocity, attitude and rate columns. A W-method keeps its
+            // order for any W; this saves 3 of the 13 evaluations of a Jacobian.
+            let implicit = match self.mode {
+                Mode::Rail | Mode::TipOff => 0..0,
+                Mode::Free => crate::dynamics::state::IDX_VELOCITY..y.len(),
+                Mode::Descent => 0..y.len(),
             };
             integ.set_jacobian_columns(implicit);
             let step = match self.mode {

@@ -3,10 +3,11 @@
 //! The reference is the golden snapshot of each example (`tests/golden/*.json`,
 //! `history_every_1s`): it was blessed by the row-by-row recorder (one
 //! `[f64; 52]` per output time, before the history was stored in columns), and
-//! serde_json writes and reads an f64 exactly (shortest round-trip digits);
-//! phoenix-hybrid's was re-blessed by the columnar recorder when its motor's
-//! chamber-pressure root was converged to round-off, so for the hybrid this
-//! holds the recorder to its own snapshot (any change of a row's value). The
+//! serde_json writes and reads an f64 exactly (shortest round-trip digits).
+//! The goldens have since been re-blessed by the columnar recorder (the
+//! hybrid's chamber-pressure root converged to round-off; the Rosenbrock-W
+//! step-size controller), so the test now holds the recorder to its snapshot
+//! at round-off, a thousand times tighter than the golden test. The
 //! columnar recorder evaluates the same model at the same dense-output states,
 //! so the values must agree to round-off: a relative 1e-12 of each value, with an
 //! absolute floor of 1e-12 of the column's largest magnitude for values crossing
