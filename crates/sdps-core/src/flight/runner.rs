@@ -64,13 +64,23 @@ const MAX_SPEED_M_S: f64 = 45_000.0;
 
 /// Rows a history makes room for at the start: the output grid up to the
 /// maximum time, at most 4,096 rows (1.7 MB; a longer history grows as it goes).
+/// Most rows reserved at the start of a recorded flight: 65,536 rows of 52
+/// columns are 27 MB of address space, of which only the rows written take
+/// memory (reserved, not written: the allocator hands out address space, and
+/// the pages are mapped on first write). Reserving the flight's rows up to its
+/// maximum time spares the columns their growth: with 4,096 rows reserved, the
+/// parachute flight's 10,816 rows grew every column twice, copying it and
+/// touching 2.7 times the memory the rows need (page faults and copies were
+/// 40 % of that flight's cost).
+const MAX_RESERVED_ROWS: usize = 1 << 16;
+
 fn expected_rows(setup: &FlightSetup) -> usize {
     if setup.output_step_s > 0.0 {
         ((setup.max_time_s / setup.output_step_s).ceil() as usize)
             .saturating_add(2)
-            .min(4096)
+            .min(MAX_RESERVED_ROWS)
     } else {
-        4096
+        MAX_RESERVED_ROWS
     }
 }
 
