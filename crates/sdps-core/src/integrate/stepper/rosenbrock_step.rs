@@ -108,19 +108,56 @@ impl RosenbrockWork {
 
     /// LU decomposition with partial pivoting of I / (h gamma) - W. False if
     /// the matrix is singular (h gamma equal to the inverse of an eigenvalue).
+    ///
+    /// The columns of W before `columns.start` are zero (the states left out of
+    /// W), so with l = `columns.start` the matrix is block upper triangular,
+    /// [[d I_l, -W_12], [0, d I - W_22]] with d = 1 / (h gamma): only the
+    /// trailing (n - l) x (n - l) block is factorised, and [`Self::solve`] finds
+    /// the leading unknowns by back substitution through -W_12 (in free flight
+    /// l = 3, the position: a 10 x 10 factorisation in place of 13 x 13).
     fn decompose(&mut self, h: f64) -> bool {
-        let n = self.pivots.len();
+        let n = self.f0.len();
+        let lead = self.lead();
+        let m = n - lead;
         let diag = 1.0 / (h * self.method.gamma);
-        for (l, j) in self.lu.iter_mut().zip(&self.jacobian) {
-            *l = -j;
-        }
-        for i in 0..n {
-            self.lu[i * n + i] += diag;
+        // (`max(1)`: no chunk at all when W is zero, m = 0.)
+        for (c, column) in self.lu[..m * m].chunks_exact_mut(m.max(1)).enumerate() {
+            let from = &self.jacobian[(lead + c) * n + lead..(lead + c + 1) * n];
+            for (l, j) in column.iter_mut().zip(from) {
+                *l = -j;
+            }
+            column[c] += diag;
         }
         self.decompositions += 1;
         self.lu_h = h;
-        self.lu_valid = lu_in_place(&mut self.lu, &mut self.pivots, n);
+        self.lu_valid = lu_in_place(&mut self.lu[..m * m], &mut self.pivots[..m], m);
         self.lu_valid
+    }
+
+    /// The states before the first column of W (see [`Self::decompose`]).
+    fn lead(&self) -> usize {
+        let n = self.f0.len();
+        if self.columns.is_empty() {
+            n
+        } else {
+            self.columns.start.min(n)
+        }
+    }
+
+    /// Solves (I / (h gamma) - W) x = b in place with the factors of
+    /// [`Self::decompose`].
+    fn solve(&self, x: &mut [f64]) {
+        let n = x.len();
+        let lead = self.lead();
+        let m = n - lead;
+        let (head, tail) = x.split_at_mut(lead);
+        lu_solve(&self.lu[..m * m], &self.pivots[..m], tail);
+        // d x_1 - W_12 x_2 = b_1, with W's leading columns zero.
+        let d = 1.0 / (self.lu_h * self.method.gamma);
+        for (i, xi) in head.iter_mut().enumerate() {
+            let coupling: f64 = (lead..n).map(|c| self.jacobian[c * n + i] * tail[c - lead]).sum();
+            *xi = (*xi + coupling) / d;
+        }
     }
 }
 
@@ -283,7 +320,7 @@ impl Integrator {
                         }
                     }
                 }
-                lu_solve(&w.lu, &w.pivots, ui);
+                w.solve(ui);
             }
 
             // y_new and the error estimate.
@@ -396,7 +433,52 @@ impl Integrator {
 
 #[cfg(test)]
 mod tests {
-    use super::{lu_in_place, lu_solve};
+    use super::{lu_in_place, lu_solve, RosenbrockWork};
+    use crate::integrate::rosenbrock::ROS34PW2;
+
+    /// With W's leading columns left out, the block solve (a factorisation of
+    /// the trailing block and back substitution for the leading unknowns)
+    /// solves the whole system (I / (h gamma) - W) x = b: its residual, formed
+    /// with the full matrix, is round-off (1e-13 of |M| |x|, as below), for
+    /// the free-flight pattern (lead 3 of 13, with the position rows' unit
+    /// entries on the velocity), W = 0 (the rail) and no lead (the descent).
+    #[test]
+    fn block_solve_with_leading_columns_left_out_solves_the_whole_system() {
+        let n = 13;
+        for lead in [3usize, 13, 0] {
+            let mut w = RosenbrockWork::new(ROS34PW2.transformed(), n);
+            w.columns = if lead == n { 0..0 } else { lead..n };
+            for c in w.columns.clone() {
+                for i in 0..n {
+                    let v = if i < 3 && c == i + 3 {
+                        1.0
+                    } else {
+                        ((i * 7 + c * 3) % 11) as f64 * 0.3 - 1.2 + if i == c { -4.0 } else { 0.0 }
+                    };
+                    w.jacobian[c * n + i] = v;
+                }
+            }
+            let h = 0.37;
+            assert!(w.decompose(h));
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos() * 10.0).collect();
+            let mut x = b.clone();
+            w.solve(&mut x);
+            let d = 1.0 / (h * w.method.gamma);
+            let m = |i: usize, c: usize| if i == c { d } else { 0.0 } - w.jacobian[c * n + i];
+            let scale = (0..n)
+                .flat_map(|i| (0..n).map(move |c| (i, c)))
+                .fold(0.0f64, |a, (i, c)| a.max(m(i, c).abs()))
+                * x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for i in 0..n {
+                let mx: f64 = (0..n).map(|c| m(i, c) * x[c]).sum();
+                assert!(
+                    (mx - b[i]).abs() <= 1e-13 * scale * n as f64,
+                    "lead {lead}, row {i}: {mx} vs {}",
+                    b[i]
+                );
+            }
+        }
+    }
 
     /// The factors solve A x = b for a matrix that needs row exchanges (a zero
     /// leading entry, rows of very different scale): the residual |A x - b| is
