@@ -324,6 +324,9 @@ impl Add for MassState {
     /// Two parts: the sum of [`MassProperties`] and its exact time derivative
     /// (product rule on m, c = Σmᵢcᵢ/m and the parallel-axis terms).
     fn add(self, other: MassState) -> MassState {
+        if self.is_axial() && other.is_axial() {
+            return self.add_axial(&other);
+        }
         let (a, b) = (&self.props, &other.props);
         let props = *a + *b;
         let m = props.mass_kg;
@@ -349,6 +352,73 @@ impl Add for MassState {
             props,
             mass_rate_kg_s: mdot,
             cg_rate_m_s: cg_rate,
+            inertia_rate_kg_m2_s: rate,
+        }
+    }
+}
+
+impl MassState {
+    /// CG on the body axis, a diagonal tensor, and rates that keep them so
+    /// (a grain, a tank's contents, an axisymmetric vehicle).
+    fn is_axial(&self) -> bool {
+        let (c, i, cr, ir) = (
+            &self.props.cg_m,
+            &self.props.inertia_cg_kg_m2,
+            &self.cg_rate_m_s,
+            &self.inertia_rate_kg_m2_s,
+        );
+        let off_diagonal_zero = |m: &Matrix3<f64>| {
+            m[(0, 1)] == 0.0
+                && m[(0, 2)] == 0.0
+                && m[(1, 2)] == 0.0
+                && m[(1, 0)] == 0.0
+                && m[(2, 0)] == 0.0
+                && m[(2, 1)] == 0.0
+        };
+        c.y == 0.0 && c.z == 0.0 && cr.y == 0.0 && cr.z == 0.0 && off_diagonal_zero(i) && off_diagonal_zero(ir)
+    }
+
+    /// [`MassState`]'s sum for two axial parts: the same operations as the
+    /// general sum (in the same order, so the same values to the bit) on the
+    /// only entries that are not zero there. With offsets d = (d, 0, 0) the
+    /// parallel-axis term m (|d|² E − d dᵀ) is m d² on the transverse axes and
+    /// 0 on the axial one; its rate ṁ d² + 2 m d ḋ likewise. The mass model sums
+    /// such parts on every evaluation of the burn.
+    fn add_axial(&self, other: &MassState) -> MassState {
+        let (a, b) = (&self.props, &other.props);
+        let m = a.mass_kg + b.mass_kg;
+        let (xa, xb) = (a.cg_m.x, b.cg_m.x);
+        let x = if m > 0.0 {
+            (xa * a.mass_kg + xb * b.mass_kg) / m
+        } else {
+            xb
+        };
+        let (da, db) = (xa - x, xb - x);
+        let (ia, ib) = (&a.inertia_cg_kg_m2, &b.inertia_cg_kg_m2);
+        let transverse = |k: usize| ia[(k, k)] + ib[(k, k)] + da * da * a.mass_kg + db * db * b.mass_kg;
+        let inertia = Matrix3::from_diagonal(&Vector3::new(ia[(0, 0)] + ib[(0, 0)], transverse(1), transverse(2)));
+        let (ma_dot, mb_dot) = (self.mass_rate_kg_s, other.mass_rate_kg_s);
+        let mdot = ma_dot + mb_dot;
+        let (ra, rb) = (self.cg_rate_m_s.x, other.cg_rate_m_s.x);
+        let x_rate = if m > 0.0 {
+            (xa * ma_dot + ra * a.mass_kg + xb * mb_dot - x * mdot + rb * b.mass_kg) / m
+        } else {
+            rb
+        };
+        let (dra, drb) = (ra - x_rate, rb - x_rate);
+        let (ja, jb) = (&self.inertia_rate_kg_m2_s, &other.inertia_rate_kg_m2_s);
+        let term = |mass: f64, rate: f64, d: f64, dd: f64| d * d * rate + 2.0 * (d * dd) * mass;
+        let transverse_rate =
+            |k: usize| ja[(k, k)] + jb[(k, k)] + term(a.mass_kg, ma_dot, da, dra) + term(b.mass_kg, mb_dot, db, drb);
+        let rate = Matrix3::from_diagonal(&Vector3::new(
+            ja[(0, 0)] + jb[(0, 0)],
+            transverse_rate(1),
+            transverse_rate(2),
+        ));
+        MassState {
+            props: MassProperties::new(m, Vector3::new(x, 0.0, 0.0), inertia),
+            mass_rate_kg_s: mdot,
+            cg_rate_m_s: Vector3::new(x_rate, 0.0, 0.0),
             inertia_rate_kg_m2_s: rate,
         }
     }
