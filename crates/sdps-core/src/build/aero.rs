@@ -98,6 +98,18 @@ fn scale(a: &AeroConfig) -> CoefficientScale {
     }
 }
 
+pub(super) static TABLE_FILES: super::file_cache::FileCache<AeroTable> = super::file_cache::FileCache::new();
+
+/// An aerodynamic table file, parsed once while it is unchanged on disk
+/// ([`super::file_cache`]).
+fn table_file(path: &std::path::Path) -> SdpsResult<AeroTable> {
+    TABLE_FILES.get(
+        path,
+        |p| super::file_cache::read_text(p, "the aerodynamics table"),
+        AeroTable::from_str_any,
+    )
+}
+
 /// The aerodynamics of a checked case (see the module docs for the choice).
 pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
     let a = &case.aerodynamics;
@@ -124,11 +136,11 @@ pub fn flown_aerodynamics(case: &Case) -> SdpsResult<FlownAero> {
     let mut assumptions = Vec::new();
     if let Some(file) = &a.table {
         let path = case.resolve(file);
-        let mut table = AeroTable::from_path(&path)?;
+        let mut table = table_file(&path)?;
         let mut name = file.clone();
         if let Some(on) = &a.power_on_table {
             let on_path = case.resolve(on);
-            let on_table = AeroTable::from_path(&on_path)?;
+            let on_table = table_file(&on_path)?;
             table = crate::aero::import::merge_power(&table, &on_table, &on_path)?;
             name = format!("{file} (power off), {on} (power on)");
         }

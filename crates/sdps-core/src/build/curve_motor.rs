@@ -35,15 +35,25 @@ use crate::error::{SdpsError, SdpsResult};
 use crate::propulsion::curve::{self, ThrustCurve};
 use crate::vehicle::MassProperties;
 
+type CurveKey = (Option<PathBuf>, Option<String>, Vec<PathBuf>);
+type KeptCurve = (ThrustCurve, PathBuf, Option<(u64, std::time::SystemTime)>);
+/// The curves read, by file (or designation and database folders), with the
+/// size and modification time of the file each came from.
+static KEPT: OnceLock<Mutex<HashMap<CurveKey, KeptCurve>>> = OnceLock::new();
+
+/// Forgets the curves read ([`super::clear_caches`]).
+pub(super) fn forget_curves() {
+    if let Some(Ok(mut kept)) = KEPT.get().map(|k| k.lock()) {
+        kept.clear();
+    }
+}
+
 /// The curve of a `kind = "curve"` motor and the file it came from. A setup
 /// asks for it several times (thrust, hardware, propellant station) and a
 /// Monte Carlo builds a setup per sample, so curves are kept by what selects
 /// them (file or designation, and the database folders then searched) while
 /// the file's size and modification time are unchanged.
 pub fn thrust_curve(case: &Case) -> SdpsResult<(ThrustCurve, PathBuf)> {
-    type Key = (Option<PathBuf>, Option<String>, Vec<PathBuf>);
-    type Kept = (ThrustCurve, PathBuf, Option<(u64, std::time::SystemTime)>);
-    static KEPT: OnceLock<Mutex<HashMap<Key, Kept>>> = OnceLock::new();
     let m = &case.motor;
     let file = m.file.as_ref().map(|f| case.resolve(f));
     let folders = if file.is_none() {
@@ -51,7 +61,7 @@ pub fn thrust_curve(case: &Case) -> SdpsResult<(ThrustCurve, PathBuf)> {
     } else {
         Vec::new()
     };
-    let key: Key = (file, m.designation.clone(), folders);
+    let key: CurveKey = (file, m.designation.clone(), folders);
     let stamp = |p: &std::path::Path| {
         std::fs::metadata(p)
             .ok()

@@ -7,6 +7,7 @@
 
 mod aero;
 pub mod curve_motor;
+mod file_cache;
 mod mass;
 pub mod motor;
 pub mod motor_set;
@@ -249,7 +250,7 @@ pub fn environment(case: &Case) -> SdpsResult<Environment> {
                 .scaled_and_turned(weather.wind_scale, weather.wind_rotation_deg),
         )
     } else if let Some(file) = &w.sounding {
-        let sounding = Sounding::from_csv_path(&case.resolve(file))?;
+        let sounding = sounding_file(&case.resolve(file))?;
         if let Some(tab) = sounding.atmosphere {
             atmosphere = Atmosphere::Tabulated(tab);
         }
@@ -330,7 +331,30 @@ fn weather_sounding(case: &Case, weather: &WeatherConfig) -> SdpsResult<Sounding
             format!("an index from 0 to below {n} (the number of profiles)"),
         ));
     }
-    Sounding::from_csv_path(&case.resolve(&weather.profiles[index as usize]))
+    sounding_file(&case.resolve(&weather.profiles[index as usize]))
+}
+
+static SOUNDING_FILES: file_cache::FileCache<Sounding> = file_cache::FileCache::new();
+
+/// Forgets what the builds keep between cases (the parsed tables and
+/// soundings, this thread's last converted components, the last hybrid motor
+/// built): the next build starts from the files and the case alone. A build
+/// gives the same models with or without them; this is how a test shows it.
+pub fn clear_caches() {
+    aero::TABLE_FILES.clear();
+    SOUNDING_FILES.clear();
+    parts::forget_last_converted();
+    motor::forget_last_built();
+    curve_motor::forget_curves();
+}
+
+/// A sounding file, parsed once while it is unchanged on disk ([`file_cache`]).
+fn sounding_file(path: &Path) -> SdpsResult<Sounding> {
+    SOUNDING_FILES.get(
+        path,
+        |p| file_cache::read_text(p, "the sounding file"),
+        Sounding::from_csv_str,
+    )
 }
 
 /// The mean wind with the case's turbulence and gust added. The field is drawn

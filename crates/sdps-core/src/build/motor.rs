@@ -156,6 +156,13 @@ pub fn hybrid_config(m: &MotorConfig, fallback_diameter_m: f64) -> SdpsResult<Hy
 /// key build the same motor: an equal configuration gets a copy of this one.
 static LAST_BUILT: std::sync::Mutex<Option<HybridMotor>> = std::sync::Mutex::new(None);
 
+/// Forgets the last motor built ([`super::clear_caches`]).
+pub(super) fn forget_last_built() {
+    if let Ok(mut last) = LAST_BUILT.lock() {
+        *last = None;
+    }
+}
+
 /// Builds the motor model of a checked case (fills the tank, finds its runout).
 /// The model is a function of its configuration alone, so a configuration equal
 /// to the last one built gets a copy of that motor, bit for bit the same.

@@ -718,11 +718,42 @@ pub fn materials(extra: &BTreeMap<String, f64>) -> SdpsResult<Materials> {
 /// Converts and checks `vehicle.components` (None when the case gives
 /// `vehicle.mass` instead), including the propellant's consistency with the
 /// motor section.
+///
+/// A check and a build ask for the parts of the same case several times (the
+/// mass, the motor, the rail guides, the vehicle's length); the conversion
+/// (the nose's volume integrals, the key names of every check) is done once
+/// per case and thread and the result copied: the parts are a function of the
+/// case alone (no file is read), so a case equal to the last one converted on
+/// this thread gets a copy, bit for bit the same.
 pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
-    let v = &case.vehicle;
-    if v.components.is_empty() {
+    if case.vehicle.components.is_empty() {
         return Ok(None);
     }
+    let kept = LAST_CONVERTED.with(|last| {
+        let last = last.borrow();
+        last.as_ref().filter(|(c, _)| c == case).map(|(_, parts)| parts.clone())
+    });
+    if let Some(parts) = kept {
+        return parts;
+    }
+    let parts = convert_parts(case);
+    LAST_CONVERTED.with(|last| *last.borrow_mut() = Some((case.clone(), parts.clone())));
+    parts
+}
+
+thread_local! {
+    /// The last case whose components were converted on this thread, and its parts.
+    static LAST_CONVERTED: std::cell::RefCell<Option<(Case, SdpsResult<Option<VehicleParts>>)>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Forgets this thread's last converted case ([`super::clear_caches`]).
+pub(super) fn forget_last_converted() {
+    LAST_CONVERTED.with(|last| *last.borrow_mut() = None);
+}
+
+fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
+    let v = &case.vehicle;
     let materials = materials(&v.materials)?;
     check_pod_sets(case)?;
     let mut names = HashSet::new();

@@ -10,6 +10,7 @@ mod aero_rates;
 mod aero_sources;
 mod aero_tables;
 mod bounds;
+mod build_caches;
 mod curve_motor_mass;
 mod dynamics_physics;
 mod env_reference;
