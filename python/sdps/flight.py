@@ -112,6 +112,10 @@ class Flight:
       from its separation to its own end (its ``case_name`` is the stage's name); empty for one body.
     """
 
+    #: The frame of ``history`` once built, else the raw columns it is built from.
+    _history: pd.DataFrame | None = None
+    _raw_history: dict | None = None
+
     def __init__(self, raw: dict | None, case_name: str):
         self.case_name = case_name
         if raw is None:  # filled in by Flight.load
@@ -120,8 +124,25 @@ class Flight:
         self.events: list = json.loads(raw["events"])
         self.end_reason: str = raw["end_reason"]
         self.failed: bool = bool(raw["failed"])
-        self.history: pd.DataFrame = _history_frame(raw)
+        # The DataFrame is built on first use: its assembly (the categorical
+        # phase column splits the frame's block) costs more than a hundred
+        # microseconds, a twentieth of a whole flight, for a caller that reads the summary only.
+        self._raw_history = {k: raw[k] for k in ("columns", "phases", "history")}
         self.bodies: list[Flight] = [Flight(b, json.loads(b["summary"]).get("name", "")) for b in raw.get("bodies", [])]
+
+    @property
+    def history(self) -> pd.DataFrame:
+        """One row per output time (built from the core's columns on first use)."""
+        if self._history is None:
+            if self._raw_history is None:
+                raise AttributeError("this flight has no history")
+            self._history = _history_frame(self._raw_history)
+            self._raw_history = None
+        return self._history
+
+    @history.setter
+    def history(self, frame: pd.DataFrame) -> None:
+        self._history, self._raw_history = frame, None
 
     @classmethod
     def load(cls, outdir: str | os.PathLike) -> "Flight":
