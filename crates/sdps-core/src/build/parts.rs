@@ -57,6 +57,10 @@ pub struct Part {
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleParts {
     pub parts: Vec<Part>,
+    /// The mass properties the conversion computed (to check each rigid
+    /// component), with the component each is of, in the order of the rigid
+    /// parts (None for a pod's copy): the empty vehicle is their sum.
+    checked_mass: Vec<(Component, Option<MassProperties>)>,
     /// Oxidizer in the tank at ignition (`motor.oxidizer_mass_kg`), kg.
     pub oxidizer_mass_kg: f64,
     /// Fuel in the grain at ignition, kg.
@@ -77,9 +81,36 @@ impl VehicleParts {
         )
     }
 
-    /// Composite mass properties of the rigid parts (the empty vehicle).
+    /// Composite mass properties of the rigid parts (the empty vehicle): the
+    /// sum, in order, of the properties the conversion computed, as
+    /// [`Vehicle::mass_properties`] sums them (so bit for bit its result); a
+    /// part changed since, a pod's copy, or names a budget would refuse, are
+    /// left to [`Vehicle::mass_properties`] itself.
     pub fn fixed_mass_properties(&self) -> SdpsResult<MassProperties> {
-        self.fixed_vehicle().mass_properties()
+        let fixed: Vec<&Component> = self
+            .parts
+            .iter()
+            .filter_map(|p| match &p.kind {
+                PartKind::Fixed(c) => Some(c),
+                _ => None,
+            })
+            .collect();
+        let mut names = HashSet::new();
+        let usable = fixed.len() == self.checked_mass.len()
+            && fixed
+                .iter()
+                .all(|c| !c.name.trim().is_empty() && names.insert(c.name.as_str()));
+        if !usable {
+            return self.fixed_vehicle().mass_properties();
+        }
+        let mut props = Vec::with_capacity(fixed.len());
+        for (c, (checked, mass)) in fixed.iter().zip(&self.checked_mass) {
+            props.push(match mass {
+                Some(m) if checked == *c => *m,
+                _ => c.mass_properties(&format!("{COMPONENTS_KEY}.{}", c.name))?,
+            });
+        }
+        Ok(props.into_iter().sum())
     }
 
     pub fn grain(&self) -> Option<(&Part, FuelGrain, f64)> {
@@ -421,7 +452,14 @@ fn nose_profile(r: &Reader) -> SdpsResult<NoseProfile> {
 }
 
 /// Converts one component; `case` supplies defaults (reference diameter, pad temperature).
-fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
+/// A rigid component also gives the mass properties its check computed.
+fn convert(r: &Reader, case: &Case) -> SdpsResult<(PartKind, Option<MassProperties>)> {
+    let checked = std::cell::Cell::new(None);
+    let kind = convert_checked(r, case, &checked)?;
+    Ok((kind, checked.get()))
+}
+
+fn convert_checked(r: &Reader, case: &Case, checked: &std::cell::Cell<Option<MassProperties>>) -> SdpsResult<PartKind> {
     let c = r.c;
     let place = |shape: Shape| -> SdpsResult<PartKind> {
         let comp = Component {
@@ -433,7 +471,7 @@ fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
             shape,
         };
         // Errors the checks above leave to the primitive name its own fields.
-        comp.mass_properties(&format!("{COMPONENTS_KEY}.{}", c.name))?;
+        checked.set(Some(comp.mass_properties(&format!("{COMPONENTS_KEY}.{}", c.name))?));
         Ok(PartKind::Fixed(comp))
     };
     match c.shape {
@@ -758,6 +796,7 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
     check_pod_sets(case)?;
     let mut names = HashSet::new();
     let mut parts = Vec::with_capacity(v.components.len());
+    let mut checked_mass = Vec::with_capacity(v.components.len());
     for (i, c) in v.components.iter().enumerate() {
         if c.name.trim().is_empty() || c.name.contains('.') || !names.insert(c.name.as_str()) {
             return Err(SdpsError::invalid(
@@ -807,7 +846,7 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             c,
             materials: &materials,
         };
-        let kind = convert(&r, case)?;
+        let (kind, mass) = convert(&r, case)?;
         if let Some(pod) = &c.pod {
             let set = pod_set(case, c, pod)?;
             let PartKind::Fixed(comp) = kind else {
@@ -817,7 +856,9 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                     "no pod for a fuel_grain or oxidizer_tank (the motor's propellant flies in the main body)",
                 ));
             };
-            parts.extend(pod_copies(&comp, set).into_iter().map(|copy| Part {
+            let copies = pod_copies(&comp, set);
+            checked_mass.extend(copies.iter().map(|copy| (copy.0.clone(), None)));
+            parts.extend(copies.into_iter().map(|copy| Part {
                 name: copy.0.name.clone(),
                 shape: c.shape,
                 kind: PartKind::Fixed(copy.0),
@@ -841,6 +882,9 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                 "one fuel_grain and one oxidizer_tank per vehicle (the motor has one of each)",
             ));
         }
+        if let PartKind::Fixed(comp) = &kind {
+            checked_mass.push((comp.clone(), mass));
+        }
         parts.push(Part {
             name: c.name.clone(),
             shape: c.shape,
@@ -850,6 +894,7 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
     }
     let mut out = VehicleParts {
         parts,
+        checked_mass,
         oxidizer_mass_kg: 0.0,
         fuel_mass_kg: 0.0,
     };

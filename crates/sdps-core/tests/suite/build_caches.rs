@@ -125,3 +125,37 @@ fn a_rewritten_table_file_is_read_again() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_empty_vehicle_from_the_checked_masses_equals_the_vehicle_summed_anew() {
+    // The conversion keeps each rigid component's mass properties; their sum
+    // must be the composite the vehicle computes from scratch, to the last bit,
+    // for every example with components (pods, fins, nose shapes, tanks).
+    let mut compared = 0;
+    for entry in std::fs::read_dir(examples()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let case = Case::from_path(&path).unwrap();
+        let Some(parts) = sdps_core::build::parts::vehicle_parts(&case).unwrap() else {
+            continue;
+        };
+        let kept = parts.fixed_mass_properties().unwrap();
+        let anew = parts.fixed_vehicle().mass_properties().unwrap();
+        assert_eq!(kept.mass_kg.to_bits(), anew.mass_kg.to_bits(), "{}", path.display());
+        for i in 0..3 {
+            assert_eq!(kept.cg_m[i].to_bits(), anew.cg_m[i].to_bits(), "{}", path.display());
+            for j in 0..3 {
+                assert_eq!(
+                    kept.inertia_cg_kg_m2[(i, j)].to_bits(),
+                    anew.inertia_cg_kg_m2[(i, j)].to_bits(),
+                    "{}",
+                    path.display()
+                );
+            }
+        }
+        compared += 1;
+    }
+    assert!(compared >= 5, "only {compared} examples with components");
+}
