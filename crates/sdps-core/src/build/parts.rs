@@ -785,15 +785,65 @@ thread_local! {
         const { std::cell::RefCell::new(None) };
 }
 
-/// Forgets this thread's last converted case ([`super::clear_caches`]).
+/// Forgets this thread's last converted case and components ([`super::clear_caches`]).
 pub(super) fn forget_last_converted() {
     LAST_CONVERTED.with(|last| *last.borrow_mut() = None);
+    LAST_COMPONENTS.with(|last| *last.borrow_mut() = None);
+}
+
+/// What the conversion of one component reads besides the component itself:
+/// the materials, the reference diameter (a fin's or a lug's default body
+/// diameter) and the air at the pad (a tank's default temperature).
+#[derive(Clone, PartialEq)]
+struct ConversionContext {
+    materials: BTreeMap<String, f64>,
+    reference_diameter_m: Option<f64>,
+    reference_area_m2: Option<f64>,
+    atmosphere: crate::case::AtmosphereConfig,
+    elevation_m: f64,
+}
+
+impl ConversionContext {
+    fn of(case: &Case) -> Self {
+        ConversionContext {
+            materials: case.vehicle.materials.clone(),
+            reference_diameter_m: case.vehicle.reference_diameter_m,
+            reference_area_m2: case.vehicle.reference_area_m2,
+            atmosphere: case.environment.atmosphere.clone(),
+            elevation_m: case.launch.elevation_m,
+        }
+    }
+}
+
+type Converted = SdpsResult<(PartKind, Option<MassProperties>)>;
+
+thread_local! {
+    /// The components of the last vehicle converted on this thread, each with
+    /// its conversion, and what they were converted with: a case that changes
+    /// one component (a Monte Carlo sample's payload mass) converts that one
+    /// alone; the others (a nose's volume integrals) are copied, bit for bit
+    /// what a conversion gives, as it reads nothing else.
+    static LAST_COMPONENTS: std::cell::RefCell<Option<(ConversionContext, Vec<(ComponentConfig, Converted)>)>> =
+        const { std::cell::RefCell::new(None) };
 }
 
 fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
     let v = &case.vehicle;
     let materials = materials(&v.materials)?;
     check_pod_sets(case)?;
+    let context = ConversionContext::of(case);
+    let same_context = LAST_COMPONENTS.with(|last| last.borrow().as_ref().is_some_and(|(c, _)| *c == context));
+    let kept = |i: usize, c: &ComponentConfig| -> Option<Converted> {
+        if !same_context {
+            return None;
+        }
+        LAST_COMPONENTS.with(|last| {
+            let last = last.borrow();
+            let (config, converted) = last.as_ref()?.1.get(i)?;
+            (config == c).then(|| converted.clone())
+        })
+    };
+    let mut converted_now = Vec::with_capacity(v.components.len());
     let mut names = HashSet::new();
     let mut parts = Vec::with_capacity(v.components.len());
     let mut checked_mass = Vec::with_capacity(v.components.len());
@@ -846,7 +896,9 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             c,
             materials: &materials,
         };
-        let (kind, mass) = convert(&r, case)?;
+        let conversion = kept(i, c).unwrap_or_else(|| convert(&r, case));
+        converted_now.push((c.clone(), conversion.clone()));
+        let (kind, mass) = conversion?;
         if let Some(pod) = &c.pod {
             let set = pod_set(case, c, pod)?;
             let PartKind::Fixed(comp) = kind else {
@@ -892,6 +944,7 @@ fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             pod: None,
         });
     }
+    LAST_COMPONENTS.with(|last| *last.borrow_mut() = Some((context, converted_now)));
     let mut out = VehicleParts {
         parts,
         checked_mass,

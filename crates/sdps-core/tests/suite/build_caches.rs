@@ -159,3 +159,42 @@ fn the_empty_vehicle_from_the_checked_masses_equals_the_vehicle_summed_anew() {
     }
     assert!(compared >= 5, "only {compared} examples with components");
 }
+
+#[test]
+fn a_changed_component_or_material_is_converted_anew() {
+    use sdps_core::build::parts::vehicle_parts;
+    let base = Case::from_path(&examples().join("validation-vehicle.toml")).unwrap();
+    let first = vehicle_parts(&base).unwrap().unwrap();
+    // One component changed: the payload point mass (the others may be copied).
+    let mut payload = base.clone();
+    let at = payload
+        .vehicle
+        .components
+        .iter()
+        .position(|c| c.name == "payload")
+        .unwrap();
+    payload.vehicle.components[at].mass_kg = Some(3.5);
+    // A material's density changed: every fibreglass part (the nose, the body tube).
+    let mut material = base.clone();
+    material.vehicle.materials.insert("fiberglass".into(), 2000.0);
+    for changed in [&payload, &material] {
+        let kept = vehicle_parts(changed).unwrap().unwrap();
+        clear_caches();
+        let fresh = vehicle_parts(changed).unwrap().unwrap();
+        assert_eq!(kept, fresh, "a copy where the conversion differs");
+        assert_ne!(kept, first);
+        // The empty vehicle's mass moves by the change (3.5 - 3.0 kg for the payload).
+        let dm_kg = kept.fixed_mass_properties().unwrap().mass_kg - first.fixed_mass_properties().unwrap().mass_kg;
+        assert!(dm_kg > 0.0, "{dm_kg} kg");
+        vehicle_parts(&base).unwrap();
+    }
+    let dm_kg = vehicle_parts(&payload)
+        .unwrap()
+        .unwrap()
+        .fixed_mass_properties()
+        .unwrap()
+        .mass_kg
+        - first.fixed_mass_properties().unwrap().mass_kg;
+    // Sums of the same terms but one: equal to round-off of a 40 kg total.
+    assert!((dm_kg - 0.5).abs() < 1e-12, "{dm_kg} kg");
+}
