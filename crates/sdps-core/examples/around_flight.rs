@@ -10,10 +10,11 @@
 //! Modes (the difference between N = 11 and N = 1, over 10, is the cost of one):
 //! - `parse CASE N`: reads and checks the case file N times;
 //! - `build CASE N`: reads it once, builds its `FlightSetup` N times;
-//! - `mc CASE N`: flies N samples of the case's `[montecarlo]` plan on one thread
-//!   (the per-sample overhead is this less the flights: run it under
+//! - `mc CASE N [THREADS]`: flies N samples of the case's `[montecarlo]` plan
+//!   on THREADS threads (default 1) and prints the wall time; the per-sample
+//!   overhead is this less the flights: run it on one thread under
 //!   `valgrind --tool=callgrind` and compare the inclusive counts of
-//!   `Plan::run_sample` and `FlightSetup::run`).
+//!   `Plan::run_sample` and `FlightSetup::run`.
 
 use sdps_core::case::Case;
 use sdps_core::flight::FlightSetup;
@@ -55,12 +56,23 @@ fn main() {
         "mc" => {
             let plan = Plan::monte_carlo(&case, Some(n), None).unwrap_or_else(|e| fail(e));
             let indices: Vec<u64> = (0..n).collect();
-            let results = plan.run(&indices, 1).unwrap_or_else(|e| fail(e));
+            let threads: usize = match rest.get(1).map(|a| a.parse()) {
+                None => 1,
+                Some(Ok(t)) => t,
+                Some(Err(_)) => fail("THREADS must be a whole number"),
+            };
+            let start = std::time::Instant::now();
+            let results = plan.run(&indices, threads).unwrap_or_else(|e| fail(e));
+            let seconds = start.elapsed().as_secs_f64();
             let apogee_m: f64 = results
                 .iter()
                 .filter_map(|r| r.summary.as_ref().and_then(|s| s.apogee_agl_m))
                 .sum();
-            println!("{n} samples, mean apogee {:.6} m", apogee_m / n.max(1) as f64);
+            println!(
+                "{n} samples on {threads} threads in {seconds:.3} s ({:.0} flights/s), mean apogee {:.6} m",
+                n as f64 / seconds,
+                apogee_m / n.max(1) as f64
+            );
         }
         other => fail(format!("unknown mode {other}: parse, build or mc")),
     }
