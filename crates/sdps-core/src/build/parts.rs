@@ -816,6 +816,8 @@ impl ConversionContext {
 }
 
 type Converted = SdpsResult<(PartKind, Option<MassProperties>)>;
+/// The components of a vehicle, each with its conversion, and what they were converted with.
+type ConvertedComponents = (ConversionContext, Vec<(ComponentConfig, Converted)>);
 
 thread_local! {
     /// The components of the last vehicle converted on this thread, each with
@@ -823,8 +825,7 @@ thread_local! {
     /// one component (a Monte Carlo sample's payload mass) converts that one
     /// alone; the others (a nose's volume integrals) are copied, bit for bit
     /// what a conversion gives, as it reads nothing else.
-    static LAST_COMPONENTS: std::cell::RefCell<Option<(ConversionContext, Vec<(ComponentConfig, Converted)>)>> =
-        const { std::cell::RefCell::new(None) };
+    static LAST_COMPONENTS: std::cell::RefCell<Option<ConvertedComponents>> = const { std::cell::RefCell::new(None) };
 }
 
 fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
