@@ -57,6 +57,10 @@ pub struct Part {
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleParts {
     pub parts: Vec<Part>,
+    /// The mass properties the conversion computed (to check each rigid
+    /// component), with the component each is of, in the order of the rigid
+    /// parts (None for a pod's copy): the empty vehicle is their sum.
+    checked_mass: Vec<(Component, Option<MassProperties>)>,
     /// Oxidizer in the tank at ignition (`motor.oxidizer_mass_kg`), kg.
     pub oxidizer_mass_kg: f64,
     /// Fuel in the grain at ignition, kg.
@@ -77,9 +81,36 @@ impl VehicleParts {
         )
     }
 
-    /// Composite mass properties of the rigid parts (the empty vehicle).
+    /// Composite mass properties of the rigid parts (the empty vehicle): the
+    /// sum, in order, of the properties the conversion computed, as
+    /// [`Vehicle::mass_properties`] sums them (so bit for bit its result); a
+    /// part changed since, a pod's copy, or names a budget would refuse, are
+    /// left to [`Vehicle::mass_properties`] itself.
     pub fn fixed_mass_properties(&self) -> SdpsResult<MassProperties> {
-        self.fixed_vehicle().mass_properties()
+        let fixed: Vec<&Component> = self
+            .parts
+            .iter()
+            .filter_map(|p| match &p.kind {
+                PartKind::Fixed(c) => Some(c),
+                _ => None,
+            })
+            .collect();
+        let mut names = HashSet::new();
+        let usable = fixed.len() == self.checked_mass.len()
+            && fixed
+                .iter()
+                .all(|c| !c.name.trim().is_empty() && names.insert(c.name.as_str()));
+        if !usable {
+            return self.fixed_vehicle().mass_properties();
+        }
+        let mut props = Vec::with_capacity(fixed.len());
+        for (c, (checked, mass)) in fixed.iter().zip(&self.checked_mass) {
+            props.push(match mass {
+                Some(m) if checked == *c => *m,
+                _ => c.mass_properties(&format!("{COMPONENTS_KEY}.{}", c.name))?,
+            });
+        }
+        Ok(props.into_iter().sum())
     }
 
     pub fn grain(&self) -> Option<(&Part, FuelGrain, f64)> {
@@ -421,7 +452,14 @@ fn nose_profile(r: &Reader) -> SdpsResult<NoseProfile> {
 }
 
 /// Converts one component; `case` supplies defaults (reference diameter, pad temperature).
-fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
+/// A rigid component also gives the mass properties its check computed.
+fn convert(r: &Reader, case: &Case) -> SdpsResult<(PartKind, Option<MassProperties>)> {
+    let checked = std::cell::Cell::new(None);
+    let kind = convert_checked(r, case, &checked)?;
+    Ok((kind, checked.get()))
+}
+
+fn convert_checked(r: &Reader, case: &Case, checked: &std::cell::Cell<Option<MassProperties>>) -> SdpsResult<PartKind> {
     let c = r.c;
     let place = |shape: Shape| -> SdpsResult<PartKind> {
         let comp = Component {
@@ -433,7 +471,7 @@ fn convert(r: &Reader, case: &Case) -> SdpsResult<PartKind> {
             shape,
         };
         // Errors the checks above leave to the primitive name its own fields.
-        comp.mass_properties(&format!("{COMPONENTS_KEY}.{}", c.name))?;
+        checked.set(Some(comp.mass_properties(&format!("{COMPONENTS_KEY}.{}", c.name))?));
         Ok(PartKind::Fixed(comp))
     };
     match c.shape {
@@ -718,15 +756,98 @@ pub fn materials(extra: &BTreeMap<String, f64>) -> SdpsResult<Materials> {
 /// Converts and checks `vehicle.components` (None when the case gives
 /// `vehicle.mass` instead), including the propellant's consistency with the
 /// motor section.
+///
+/// A check and a build ask for the parts of the same case several times (the
+/// mass, the motor, the rail guides, the vehicle's length); the conversion
+/// (the nose's volume integrals, the key names of every check) is done once
+/// per case and thread and the result copied: the parts are a function of the
+/// case alone (no file is read), so a case equal to the last one converted on
+/// this thread gets a copy, bit for bit the same.
 pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
-    let v = &case.vehicle;
-    if v.components.is_empty() {
+    if case.vehicle.components.is_empty() {
         return Ok(None);
     }
+    let kept = LAST_CONVERTED.with(|last| {
+        let last = last.borrow();
+        last.as_ref().filter(|(c, _)| c == case).map(|(_, parts)| parts.clone())
+    });
+    if let Some(parts) = kept {
+        return parts;
+    }
+    let parts = convert_parts(case);
+    LAST_CONVERTED.with(|last| *last.borrow_mut() = Some((case.clone(), parts.clone())));
+    parts
+}
+
+thread_local! {
+    /// The last case whose components were converted on this thread, and its parts.
+    static LAST_CONVERTED: std::cell::RefCell<Option<(Case, SdpsResult<Option<VehicleParts>>)>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Forgets this thread's last converted case and components ([`super::clear_caches`]).
+pub(super) fn forget_last_converted() {
+    LAST_CONVERTED.with(|last| *last.borrow_mut() = None);
+    LAST_COMPONENTS.with(|last| *last.borrow_mut() = None);
+}
+
+/// What the conversion of one component reads besides the component itself:
+/// the materials, the reference diameter (a fin's or a lug's default body
+/// diameter) and the air at the pad (a tank's default temperature).
+#[derive(Clone, PartialEq)]
+struct ConversionContext {
+    materials: BTreeMap<String, f64>,
+    reference_diameter_m: Option<f64>,
+    reference_area_m2: Option<f64>,
+    atmosphere: crate::case::AtmosphereConfig,
+    elevation_m: f64,
+}
+
+impl ConversionContext {
+    fn of(case: &Case) -> Self {
+        ConversionContext {
+            materials: case.vehicle.materials.clone(),
+            reference_diameter_m: case.vehicle.reference_diameter_m,
+            reference_area_m2: case.vehicle.reference_area_m2,
+            atmosphere: case.environment.atmosphere.clone(),
+            elevation_m: case.launch.elevation_m,
+        }
+    }
+}
+
+type Converted = SdpsResult<(PartKind, Option<MassProperties>)>;
+/// The components of a vehicle, each with its conversion, and what they were converted with.
+type ConvertedComponents = (ConversionContext, Vec<(ComponentConfig, Converted)>);
+
+thread_local! {
+    /// The components of the last vehicle converted on this thread, each with
+    /// its conversion, and what they were converted with: a case that changes
+    /// one component (a Monte Carlo sample's payload mass) converts that one
+    /// alone; the others (a nose's volume integrals) are copied, bit for bit
+    /// what a conversion gives, as it reads nothing else.
+    static LAST_COMPONENTS: std::cell::RefCell<Option<ConvertedComponents>> = const { std::cell::RefCell::new(None) };
+}
+
+fn convert_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
+    let v = &case.vehicle;
     let materials = materials(&v.materials)?;
     check_pod_sets(case)?;
+    let context = ConversionContext::of(case);
+    let same_context = LAST_COMPONENTS.with(|last| last.borrow().as_ref().is_some_and(|(c, _)| *c == context));
+    let kept = |i: usize, c: &ComponentConfig| -> Option<Converted> {
+        if !same_context {
+            return None;
+        }
+        LAST_COMPONENTS.with(|last| {
+            let last = last.borrow();
+            let (config, converted) = last.as_ref()?.1.get(i)?;
+            (config == c).then(|| converted.clone())
+        })
+    };
+    let mut converted_now = Vec::with_capacity(v.components.len());
     let mut names = HashSet::new();
     let mut parts = Vec::with_capacity(v.components.len());
+    let mut checked_mass = Vec::with_capacity(v.components.len());
     for (i, c) in v.components.iter().enumerate() {
         if c.name.trim().is_empty() || c.name.contains('.') || !names.insert(c.name.as_str()) {
             return Err(SdpsError::invalid(
@@ -776,7 +897,9 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             c,
             materials: &materials,
         };
-        let kind = convert(&r, case)?;
+        let conversion = kept(i, c).unwrap_or_else(|| convert(&r, case));
+        converted_now.push((c.clone(), conversion.clone()));
+        let (kind, mass) = conversion?;
         if let Some(pod) = &c.pod {
             let set = pod_set(case, c, pod)?;
             let PartKind::Fixed(comp) = kind else {
@@ -786,7 +909,9 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                     "no pod for a fuel_grain or oxidizer_tank (the motor's propellant flies in the main body)",
                 ));
             };
-            parts.extend(pod_copies(&comp, set).into_iter().map(|copy| Part {
+            let copies = pod_copies(&comp, set);
+            checked_mass.extend(copies.iter().map(|copy| (copy.0.clone(), None)));
+            parts.extend(copies.into_iter().map(|copy| Part {
                 name: copy.0.name.clone(),
                 shape: c.shape,
                 kind: PartKind::Fixed(copy.0),
@@ -810,6 +935,9 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
                 "one fuel_grain and one oxidizer_tank per vehicle (the motor has one of each)",
             ));
         }
+        if let PartKind::Fixed(comp) = &kind {
+            checked_mass.push((comp.clone(), mass));
+        }
         parts.push(Part {
             name: c.name.clone(),
             shape: c.shape,
@@ -817,8 +945,10 @@ pub fn vehicle_parts(case: &Case) -> SdpsResult<Option<VehicleParts>> {
             pod: None,
         });
     }
+    LAST_COMPONENTS.with(|last| *last.borrow_mut() = Some((context, converted_now)));
     let mut out = VehicleParts {
         parts,
+        checked_mass,
         oxidizer_mass_kg: 0.0,
         fuel_mass_kg: 0.0,
     };
