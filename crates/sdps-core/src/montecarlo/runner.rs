@@ -489,12 +489,32 @@ impl Plan {
         if threads == 1 {
             return Ok(indices.iter().map(|&i| self.run_sample(i)).collect());
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| SdpsError::Config(format!("threads = {threads}: cannot start the thread pool: {e}")))?;
-        Ok(pool.install(|| indices.par_iter().map(|&i| self.run_sample(i)).collect()))
+        Ok(thread_pool(threads)?.install(|| indices.par_iter().map(|&i| self.run_sample(i)).collect()))
     }
+}
+
+/// The process's thread pool of `threads` threads (0: one per core), started
+/// on first use and kept. A run is flown in chunks (50 samples by default from
+/// Python), each a call of [`Plan::run`]: a pool per call started its threads
+/// anew for every chunk, and with them the per-thread caches of the build
+/// (`build::parts`), so every chunk paid a cold build on each thread. 5,000
+/// samples of the bench's Monte Carlo case in chunks of 50 took 11.2 s (20.5
+/// CPU s) on 2 threads that way, 7.5 s in chunks of 2,500. Idle pools' threads
+/// sleep.
+fn thread_pool(threads: usize) -> SdpsResult<std::sync::Arc<rayon::ThreadPool>> {
+    use std::sync::{Arc, Mutex};
+    static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
+    let mut pools = POOLS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((_, pool)) = pools.iter().find(|(n, _)| *n == threads) {
+        return Ok(Arc::clone(pool));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SdpsError::Config(format!("threads = {threads}: cannot start the thread pool: {e}")))?;
+    let pool = Arc::new(pool);
+    pools.push((threads, Arc::clone(&pool)));
+    Ok(pool)
 }
 
 /// The stream a sample's turbulence field is drawn from: the sample's own
