@@ -45,9 +45,14 @@ fn a_monte_carlo_table_with_the_caches_equals_one_without() {
     // the rail and the wind, with an early burnout: every part of the build.
     let case = example("validation-vehicle-montecarlo.toml", "");
     let plan = Plan::monte_carlo(&case, Some(6), Some(5)).unwrap();
-    let indices: Vec<u64> = (0..6).collect();
+    assert_the_caches_change_no_sample(&plan);
+}
+
+/// Every sample of `plan` flown in one run (the caches filled by the samples
+/// before it) equals, to the bit, the same sample built after the caches are emptied.
+fn assert_the_caches_change_no_sample(plan: &Plan) {
+    let indices: Vec<u64> = (0..plan.samples()).collect();
     let kept = plan.run(&indices, 1).unwrap();
-    // The same samples, each built after the caches are emptied.
     let fresh: Vec<_> = indices
         .iter()
         .map(|&i| {
@@ -56,7 +61,7 @@ fn a_monte_carlo_table_with_the_caches_equals_one_without() {
         })
         .collect();
     assert!(kept.iter().all(|r| r.summary.is_some()), "every sample flew");
-    assert_eq!(bits(&table(&plan, &kept)), bits(&table(&plan, &fresh)));
+    assert_eq!(bits(&table(plan, &kept)), bits(&table(plan, &fresh)));
 }
 
 #[test]
@@ -73,17 +78,8 @@ relative_sd = 0.1
 "#;
     let case = example("phoenix-hybrid.toml", extra);
     let plan = Plan::monte_carlo(&case, None, None).unwrap();
-    let indices: Vec<u64> = (0..3).collect();
-    let kept = plan.run(&indices, 1).unwrap();
-    let fresh: Vec<_> = indices
-        .iter()
-        .map(|&i| {
-            clear_caches();
-            plan.run(&[i], 1).unwrap().remove(0)
-        })
-        .collect();
-    assert!(kept.iter().all(|r| r.summary.is_some()), "every sample flew");
-    assert_eq!(bits(&table(&plan, &kept)), bits(&table(&plan, &fresh)));
+    assert_eq!(plan.samples(), 3);
+    assert_the_caches_change_no_sample(&plan);
 }
 
 fn apogee_m(case: &Case) -> f64 {
