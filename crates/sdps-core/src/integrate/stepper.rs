@@ -20,6 +20,25 @@ const FAC_MAX: f64 = 10.0;
 /// after ten steps of 0.1 s.
 const LAST_STEP_STRETCH: f64 = 1.01;
 
+/// The end of a step of size `h` from `t0` toward `t_max`: the step is
+/// stretched to land on `t_max` when it would stop just short of it
+/// (`LAST_STEP_STRETCH`), so `h` may change; true when it is that last step.
+/// An error when the step is too small to advance the time.
+pub(super) fn step_end(t0: f64, t_max: f64, h: &mut f64) -> SdpsResult<(bool, f64)> {
+    let remaining = t_max - t0;
+    let last = *h * LAST_STEP_STRETCH >= remaining;
+    if last {
+        *h = remaining;
+    }
+    let t_new = if last { t_max } else { t0 + *h };
+    if t_new <= t0 {
+        return Err(SdpsError::Simulation(format!(
+            "step size {h:e} s at t = {t0} s is too small to advance the time"
+        )));
+    }
+    Ok((last, t_new))
+}
+
 /// What one call of [`Integrator::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepInfo {
@@ -259,7 +278,6 @@ impl Integrator {
             return self.step_rosenbrock(sys, t, y, t_max, evals);
         }
 
-        let remaining = t_max - t0;
         let mut h = if self.adaptive {
             self.h_next
         } else {
@@ -269,16 +287,7 @@ impl Integrator {
         let mut rejected = 0u32;
 
         loop {
-            let last = h * LAST_STEP_STRETCH >= remaining;
-            if last {
-                h = remaining;
-            }
-            let t_new = if last { t_max } else { t0 + h };
-            if t_new <= t0 {
-                return Err(SdpsError::Simulation(format!(
-                    "step size {h:e} s at t = {t0} s is too small to advance the time"
-                )));
-            }
+            let (last, t_new) = step_end(t0, t_max, &mut h)?;
 
             // Stages 2..s. With FSAL the last stage is evaluated at y_new,
             // which is then built directly in `y_new`.

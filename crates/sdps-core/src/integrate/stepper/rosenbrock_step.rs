@@ -2,7 +2,7 @@
 //! Jacobian kept over several steps, one LU decomposition per step size, one
 //! linear solve per stage.
 
-use super::{check_state, evaluate, Integrator, StepInfo, FAC_MAX, FAC_MIN, LAST_STEP_STRETCH, SAFETY};
+use super::{check_state, evaluate, step_end, Integrator, StepInfo, FAC_MAX, FAC_MIN, SAFETY};
 use crate::error::{SdpsError, SdpsResult};
 use crate::integrate::rosenbrock::Transformed;
 use crate::integrate::OdeSystem;
@@ -257,22 +257,12 @@ impl Integrator {
             evals += spent;
             self.n_eval += u64::from(spent);
         }
-        let remaining = t_max - t0;
         let mut h = self.h_next;
         let planned = h;
         let mut rejected = 0u32;
         let err_exponent = 1.0 / (f64::from(w.method.order.min(w.method.embedded_order)) + 1.0);
         loop {
-            let last = h * LAST_STEP_STRETCH >= remaining;
-            if last {
-                h = remaining;
-            }
-            let t_new = if last { t_max } else { t0 + h };
-            if t_new <= t0 {
-                return Err(SdpsError::Simulation(format!(
-                    "step size {h:e} s at t = {t0} s is too small to advance the time"
-                )));
-            }
+            let (last, t_new) = step_end(t0, t_max, &mut h)?;
             if (!w.lu_valid || w.lu_h != h) && !w.decompose(h) {
                 // Singular: h gamma hits an eigenvalue's inverse; a shorter step moves off it.
                 h *= 0.5;
